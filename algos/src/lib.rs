@@ -1,0 +1,19 @@
+//! `slammot-algos`: every algorithm of the CE C-SLAMMOT stack as pure functions and small state
+//! machines over explicit inputs. Nothing here knows the simulator: the same code runs on
+//! simulated frames and on recorded data (a folder of point clouds and poses).
+//!
+//! ```text
+//!  PointCloud (sensor frame, per-point time)
+//!      |
+//!      +--> perception: pillar features F, confidence C, request map N = 1 - C,
+//!      |                selection policies, fusion, decoding into OrientedBox detections
+//!      |
+//!      +--> (odometry, place recognition, relative pose, factor graph, tracking: later stages)
+//!
+//!  geometry: Pose2 (SE(2)), Pose3 (SE(2) + height), OrientedBox / Box3, rotated BEV IoU
+//! ```
+
+pub mod geometry;
+pub mod perception;
+
+pub use geometry::{bev_iou, Box3, LidarPoint, OrientedBox, PointCloud, Pose2, Pose3};

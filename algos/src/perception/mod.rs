@@ -1,0 +1,1 @@
+//! Cooperative perception: single-vehicle BEV front end, fusion, selection policies.

@@ -1,0 +1,1 @@
+//! `slammot-channel`: V2V channel model (propagation, PHY, MAC, budgets, faults).

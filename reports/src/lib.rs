@@ -1,0 +1,1 @@
+//! `slammot-reports`: metrics, exports and plots.

@@ -1,0 +1,11 @@
+//! `slammot`: a deterministic discrete-event simulator for communication-efficient cooperative
+//! SLAMMOT over a lossy, bandwidth-limited V2V channel.
+
+pub mod cli;
+pub mod kernel;
+pub mod record;
+pub mod scenario;
+pub mod scene;
+pub mod sensors;
+pub mod sweep;
+pub mod world;

@@ -1,0 +1,95 @@
+//! Sensor settings with their defaults (LiDAR defaults as OPV2V, see the conventions).
+
+use serde::{Deserialize, Serialize};
+
+/// A spinning multi-channel LiDAR mounted on the roof.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LidarParams {
+    /// Number of laser channels (rows).
+    pub channels: u32,
+    /// Upper and lower edge of the vertical field of view [deg].
+    pub fov_upper_deg: f64,
+    pub fov_lower_deg: f64,
+    /// Maximum range [m].
+    pub range_m: f64,
+    /// Rotation rate [Hz]: one sweep every 1 / rotation_hz seconds.
+    pub rotation_hz: f64,
+    /// Rate at which sweeps are delivered to the stack [Hz] (a divisor of `rotation_hz`).
+    pub frame_rate_hz: f64,
+    /// Points fired per second, all channels together [1/s].
+    pub points_per_second: f64,
+    /// Standard deviation of the range noise [m].
+    pub range_noise_m: f64,
+    /// Probability that a return is dropped, in [0, 1).
+    pub dropout: f64,
+    /// Height of the sensor above the ground [m].
+    pub mount_height_m: f64,
+}
+
+impl Default for LidarParams {
+    fn default() -> Self {
+        Self {
+            channels: 64,
+            fov_upper_deg: 2.0,
+            fov_lower_deg: -25.0,
+            range_m: 120.0,
+            rotation_hz: 20.0,
+            frame_rate_hz: 10.0,
+            points_per_second: 1_300_000.0,
+            range_noise_m: 0.02,
+            dropout: 0.1,
+            mount_height_m: 1.9,
+        }
+    }
+}
+
+/// GNSS receiver: position fixes with noise that grows near buildings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GnssParams {
+    /// Fix rate [Hz].
+    pub rate_hz: f64,
+    /// Horizontal noise standard deviation in open sky [m].
+    pub sigma_m: f64,
+    /// Noise multiplier when a building is within `degraded_within_m`.
+    pub degraded_factor: f64,
+    /// Distance to the nearest building below which fixes are degraded [m].
+    pub degraded_within_m: f64,
+}
+
+impl Default for GnssParams {
+    fn default() -> Self {
+        Self { rate_hz: 10.0, sigma_m: 1.0, degraded_factor: 3.0, degraded_within_m: 15.0 }
+    }
+}
+
+/// Wheel odometry (speed) and IMU yaw rate with noise and a constant per-run gyro bias.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OdometryParams {
+    /// Sample rate [Hz].
+    pub rate_hz: f64,
+    /// Relative speed noise (standard deviation as a fraction of the speed).
+    pub speed_noise_frac: f64,
+    /// Yaw-rate noise standard deviation [rad/s].
+    pub yaw_rate_noise_rps: f64,
+    /// Standard deviation of the constant gyro bias drawn once per vehicle and run [rad/s].
+    pub yaw_rate_bias_sigma_rps: f64,
+}
+
+impl Default for OdometryParams {
+    fn default() -> Self {
+        Self {
+            rate_hz: 100.0,
+            speed_noise_frac: 0.01,
+            yaw_rate_noise_rps: 0.002,
+            yaw_rate_bias_sigma_rps: 0.0005,
+        }
+    }
+}
+
+/// All sensors of a CAV.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct SensorParams {
+    pub lidar: LidarParams,
+    pub gnss: GnssParams,
+    pub odometry: OdometryParams,
+}
