@@ -3,7 +3,10 @@
 
 pub mod cli;
 pub mod kernel;
+pub mod protocol;
+pub mod provenance;
 pub mod record;
+pub mod run;
 pub mod scenario;
 pub mod scene;
 pub mod sensors;

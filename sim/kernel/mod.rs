@@ -12,11 +12,13 @@
 //! - Every random consumer draws from its own stream derived from `(seed, entity, purpose)`
 //!   ([`RngStreams`]), so adding an entity or a stage does not perturb the others.
 
+mod handler;
 mod log;
 mod queue;
 mod rng;
 mod time;
 
+pub use handler::{Context, Handler};
 pub use log::{EventLog, EventRecord};
 pub use queue::{EventQueue, Scheduled};
 pub use rng::{stream_seed, RngStreams, StreamRng};

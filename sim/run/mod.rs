@@ -1,0 +1,33 @@
+//! One run of a scenario: the world moves, every CAV's sensors fire, its stack handles the
+//! frames, and every message between vehicles crosses the channel.
+//!
+//! ```text
+//!  Scenario --> World (precomputed traffic) --> StaticIndex (ray casting, radio obstruction)
+//!     |                                              |
+//!     |   kernel queue (time, seq)          Medium (own queue, co-simulated)
+//!     |     LidarSweep / Gnss / Odometry      send(bytes) --> frames --> Delivered / Dropped
+//!     |     Beacon / RawShareReady      ---->     ^                          |
+//!     |     GroundTruth                           +------- RadioGeometry <----+ (positions, LOS)
+//!     v
+//!  outputs: config.toml (+hash, git rev), ground_truth.csv, sensors.csv, channel_*.csv,
+//!           metrics.csv, events digest; optional MCAP recording
+//! ```
+//!
+//! Ordering: the earliest of the kernel's next event and the medium's next wake-up is
+//! processed first; at equal instants the medium goes first, so a message delivered at `t`
+//! is visible to a stack event at `t`.
+
+mod cav;
+mod driver;
+pub mod messages;
+mod metrics;
+mod outputs;
+mod radio;
+pub mod section;
+
+mod events;
+
+pub use driver::{run, RunError, RunOptions, RunOutcome};
+pub use events::Event;
+pub use messages::MessagesConfig;
+pub use metrics::Metrics;

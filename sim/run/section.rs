@@ -1,0 +1,62 @@
+//! Deserializing a pass-through scenario table into a typed section, with the dotted key of
+//! whatever is wrong so the caller can point at file, line and column.
+
+use serde::de::DeserializeOwned;
+use std::fmt;
+
+/// What is wrong with a section: the dotted key and what would be valid.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SectionError {
+    pub key: String,
+    pub message: String,
+}
+
+impl SectionError {
+    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { key: key.into(), message: message.into() }
+    }
+}
+
+impl fmt::Display for SectionError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "key '{}': {}", self.key, self.message)
+    }
+}
+
+/// Deserializes `table` (the content of `[section]`) into `T`.
+pub fn from_section<T: DeserializeOwned>(table: &toml::Table, section: &str) -> Result<T, SectionError> {
+    toml::Value::Table(table.clone()).try_into().map_err(|e: toml::de::Error| {
+        let msg = e.message().to_string();
+        let key = unknown_field_name(&msg)
+            .map(|f| format!("{section}.{f}"))
+            .unwrap_or_else(|| section.to_string());
+        SectionError::new(key, msg)
+    })
+}
+
+/// The field named by serde's "unknown field `x`" message.
+fn unknown_field_name(msg: &str) -> Option<String> {
+    let rest = msg.strip_prefix("unknown field `")?;
+    rest.split('`').next().map(str::to_string)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::run::messages::MessagesConfig;
+
+    #[test]
+    fn unknown_field_is_named() {
+        let t: toml::Table = toml::from_str("beacons = true\nbeacon_hz = 3").unwrap();
+        let e = MessagesConfig::from_table(&t).unwrap_err();
+        assert_eq!(e.key, "messages.beacon_hz");
+        assert!(e.message.contains("beacon_rate_hz"), "{}", e.message);
+    }
+
+    #[test]
+    fn bad_value_is_named() {
+        let t: toml::Table = toml::from_str("beacon_rate_hz = -1.0").unwrap();
+        let e = MessagesConfig::from_table(&t).unwrap_err();
+        assert_eq!(e.key, "messages.beacon_rate_hz");
+    }
+}
