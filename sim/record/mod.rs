@@ -2,16 +2,17 @@
 //! the static scene, communication links and detections, as JSON-encoded Foxglove messages.
 //!
 //! ```text
-//!  PointCloud  --point_cloud-->  /cav/{name}/lidar   foxglove.PointCloud     (frame cav/{name}/lidar)
-//!  Pose3       --transform---->  /tf                 foxglove.FrameTransform (world -> cav/{name}/base
-//!                                                                            -> cav/{name}/lidar)
-//!  Box3s       --vehicles----->  /vehicles           foxglove.SceneUpdate    (frame world)
-//!  StaticScene --static_scene->  /static             foxglove.SceneUpdate    (lifetime 0: forever)
-//!  LinkViz     --links-------->  /links              foxglove.SceneUpdate
-//!  detections  --detections--->  /detections...      foxglove.SceneUpdate
-//!                                    |
-//!                                    v
-//!        mcap::Writer: chunked (no compression), message indexes, summary section
+//!  call          topic                schema                  frame / note
+//!  point_cloud   /cav/{name}/lidar    foxglove.PointCloud     cav/{name}/lidar
+//!  transform     /tf                  foxglove.FrameTransform world -> cav/{name}/base
+//!   (cav_frames)                                              cav/{name}/base -> .../lidar
+//!  vehicles      /vehicles            foxglove.SceneUpdate    world, replaces earlier boxes
+//!  static_scene  /static              foxglove.SceneUpdate    world, lifetime 0 (forever)
+//!  links         /links               foxglove.SceneUpdate    world, replaces earlier links
+//!  detections    caller's topic       foxglove.SceneUpdate    world, replaces earlier boxes
+//!        |
+//!        v  JSON (serde) -> lazily added schema + channel -> message (seq, log = publish = t_ns)
+//!  mcap::Writer: chunks (no compression), message indexes, summary section, footer
 //! ```
 //!
 //! Every topic gets its channel (message encoding `json`) and schema (encoding `jsonschema`,

@@ -51,11 +51,13 @@ pub fn frame_transform() -> String {
 
 /// Compact JSON schema text of `foxglove.SceneUpdate`.
 pub fn scene_update() -> String {
+    let deletion_type =
+        enumeration("foxglove.SceneEntityDeletionType", &[("MATCHING_ID", 0), ("ALL", 1)]);
     let deletion = object(
         "foxglove.SceneEntityDeletion",
         json!({
             "timestamp": time(),
-            "type": enumeration("foxglove.SceneEntityDeletionType", &[("MATCHING_ID", 0), ("ALL", 1)]),
+            "type": deletion_type,
             "id": string(),
         }),
     );
