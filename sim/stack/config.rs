@@ -1,0 +1,114 @@
+//! `[perception]`: which cooperative-perception policy the CAVs run, its budget, the fusion,
+//! the pose each vehicle believes, and the processing delays of the stages.
+
+use super::pose_belief::{PoseMode, PoseNoise};
+use crate::run::section::{from_section, SectionError};
+use serde::{Deserialize, Serialize};
+
+/// Policies of the perception side (see DESIGN.md, Policies).
+pub const POLICIES: [&str; 9] =
+    ["none", "early", "late", "full", "when2com", "who2com", "where2comm", "ce", "pr-selected"];
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PerceptionConfig {
+    /// One of [`POLICIES`]. `none`: every CAV detects alone.
+    pub policy: String,
+    /// The policy's budget knob (threshold, top-k or rate; see the policy); `nan` or absent:
+    /// the policy's default.
+    pub budget: Option<f64>,
+    /// Feature fusion: `attention`, `max` or `mean`.
+    pub fusion: String,
+    /// Pose each vehicle believes it has: `perfect`, `noisy` or `constant-offset`.
+    pub pose: PoseMode,
+    /// Standard deviation of the pose noise on x and y [m].
+    pub pose_sigma_xy_m: f64,
+    /// Standard deviation of the pose noise on yaw [deg].
+    pub pose_sigma_yaw_deg: f64,
+    /// Processing time of the single-vehicle front end after the sweep ends [ms].
+    pub frontend_ms: f64,
+    /// Time the ego waits for handshake replies before selecting [ms].
+    pub select_wait_ms: f64,
+    /// The ego fuses what has arrived this long after its sweep ended [ms].
+    pub fusion_deadline_ms: f64,
+    /// Received data older than this (relative to the ego's sweep) is not fused [ms].
+    pub max_age_ms: f64,
+    /// Which CAVs evaluate detection as ego: `["all"]` or a list of CAV names.
+    pub egos: Vec<String>,
+}
+
+impl Default for PerceptionConfig {
+    fn default() -> Self {
+        Self {
+            policy: "none".into(),
+            budget: None,
+            fusion: "attention".into(),
+            pose: PoseMode::Perfect,
+            pose_sigma_xy_m: 0.2,
+            pose_sigma_yaw_deg: 0.2,
+            frontend_ms: 20.0,
+            select_wait_ms: 20.0,
+            fusion_deadline_ms: 100.0,
+            max_age_ms: 200.0,
+            egos: vec!["all".into()],
+        }
+    }
+}
+
+fn non_negative(key: &str, v: f64) -> Result<(), SectionError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(SectionError::new(format!("perception.{key}"), format!("must be a finite number >= 0, got {v}")))
+    }
+}
+
+impl PerceptionConfig {
+    pub fn from_table(t: &toml::Table) -> Result<Self, SectionError> {
+        let c: PerceptionConfig = from_section(t, "perception")?;
+        if !POLICIES.contains(&c.policy.as_str()) {
+            return Err(SectionError::new(
+                "perception.policy",
+                format!("'{}' is not one of {}", c.policy, POLICIES.join(", ")),
+            ));
+        }
+        if !["attention", "max", "mean"].contains(&c.fusion.as_str()) {
+            return Err(SectionError::new(
+                "perception.fusion",
+                format!("'{}' is not one of attention, max, mean", c.fusion),
+            ));
+        }
+        if let Some(b) = c.budget {
+            if !b.is_finite() || b < 0.0 {
+                return Err(SectionError::new("perception.budget", format!("must be >= 0, got {b}")));
+            }
+        }
+        non_negative("pose_sigma_xy_m", c.pose_sigma_xy_m)?;
+        non_negative("pose_sigma_yaw_deg", c.pose_sigma_yaw_deg)?;
+        non_negative("frontend_ms", c.frontend_ms)?;
+        non_negative("select_wait_ms", c.select_wait_ms)?;
+        non_negative("fusion_deadline_ms", c.fusion_deadline_ms)?;
+        non_negative("max_age_ms", c.max_age_ms)?;
+        if c.select_wait_ms >= c.fusion_deadline_ms && c.policy != "none" {
+            return Err(SectionError::new(
+                "perception.select_wait_ms",
+                format!(
+                    "must be below fusion_deadline_ms ({} ms), got {} ms",
+                    c.fusion_deadline_ms, c.select_wait_ms
+                ),
+            ));
+        }
+        if c.egos.is_empty() {
+            return Err(SectionError::new("perception.egos", "must list at least one CAV name, or [\"all\"]"));
+        }
+        Ok(c)
+    }
+
+    pub fn pose_noise(&self) -> PoseNoise {
+        PoseNoise { mode: self.pose, sigma_xy_m: self.pose_sigma_xy_m, sigma_yaw_deg: self.pose_sigma_yaw_deg }
+    }
+
+    pub fn cooperates(&self) -> bool {
+        self.policy != "none"
+    }
+}
