@@ -1,0 +1,251 @@
+//! Execution of a plan: parallel over runs, resumable, shardable.
+//!
+//! ```text
+//! plan --shard filter--> selected runs --result.json matches?--> skipped
+//!                                      \--otherwise--> todo --rayon pool (jobs)--> runner.run
+//!                                                        each: clean runs/<id>/, run, catch
+//!                                                        panic, write result.json atomically
+//! all selected result.json (re-read, index order) --> results.csv
+//! ```
+//!
+//! Results never depend on `jobs` or completion order: every row comes from the run's
+//! `result.json`, rows are written in run-index order, and a run's outcome depends only on its
+//! spec (the runner's contract).
+
+mod progress;
+
+use std::fs;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Arc;
+
+use rayon::prelude::*;
+
+use super::error::SweepError;
+use super::metrics::Metrics;
+use super::run::{RunSpec, SweepPlan};
+use super::shard::Shard;
+use super::store::{
+    read_record, run_dir, write_json, Manifest, RunRecord, RunStatus, MANIFEST_FILE, RESULT_FILE,
+    RUNS_DIR,
+};
+use super::table::{write_results, RESULTS_FILE};
+
+/// Runs one configuration of the scenario. The engine knows nothing of the simulation.
+///
+/// Contract: the outcome is a function of `spec` alone (same spec, same metrics), so results do
+/// not depend on `jobs`, shards or resumption. `run_dir` exists and is empty; the runner may
+/// write its own outputs there. An `Err` (or a panic) marks the run failed; the sweep goes on.
+pub trait Runner: Sync {
+    /// Runs `spec`, writing any outputs under `run_dir`.
+    fn run(&self, spec: &RunSpec, run_dir: &Path) -> Result<Metrics, String>;
+}
+
+/// How to execute a plan.
+#[derive(Debug, Clone, Default)]
+pub struct ExecOptions {
+    /// Worker threads (runs in parallel); 0 means one per available CPU.
+    pub jobs: usize,
+    /// Run only this shard's runs (`index % n == k - 1`); `None`: all runs.
+    pub shard: Option<Shard>,
+    /// Draw a progress bar on stderr (only when stderr is a terminal).
+    pub progress: bool,
+    /// Run again the runs whose `result.json` records a failure (default: keep them).
+    pub retry_failed: bool,
+    /// When set to true (e.g. by a Ctrl-C handler), no further run starts; runs in flight
+    /// finish and are kept, and `execute` returns [`SweepError::Interrupted`].
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+/// A failed run, for reporting.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FailedRun {
+    /// Run index.
+    pub index: usize,
+    /// Run id.
+    pub run_id: String,
+    /// Seed that reproduces it.
+    pub seed: u64,
+    /// Error or panic message.
+    pub error: String,
+}
+
+/// What `execute` did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSummary {
+    /// Runs in the whole plan.
+    pub total_runs: usize,
+    /// Runs of this shard (all runs when unsharded).
+    pub selected: usize,
+    /// Selected runs skipped because a matching `result.json` existed.
+    pub skipped: usize,
+    /// Selected runs executed now.
+    pub executed: usize,
+    /// Selected runs whose record is `ok`.
+    pub ok: usize,
+    /// Selected runs whose record is `failed`, in index order.
+    pub failures: Vec<FailedRun>,
+    /// The `results.csv` written.
+    pub results_csv: PathBuf,
+}
+
+fn is_cancelled(opts: &ExecOptions) -> bool {
+    opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::SeqCst))
+}
+
+fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        format!("panic: {s}")
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        format!("panic: {s}")
+    } else {
+        "panic with a non-text payload".to_string()
+    }
+}
+
+/// Runs one spec in a clean folder and records its outcome atomically.
+fn run_one(
+    plan: &SweepPlan,
+    spec: &RunSpec,
+    runner: &dyn Runner,
+    out: &Path,
+) -> Result<RunStatus, SweepError> {
+    let dir = run_dir(out, &spec.run_id);
+    if dir.exists() {
+        // Leftovers of an interrupted attempt: start clean so outputs are deterministic.
+        fs::remove_dir_all(&dir).map_err(|e| SweepError::io(&dir, e))?;
+    }
+    fs::create_dir_all(&dir).map_err(|e| SweepError::io(&dir, e))?;
+    let outcome = catch_unwind(AssertUnwindSafe(|| runner.run(spec, &dir)))
+        .unwrap_or_else(|payload| Err(panic_text(payload.as_ref())));
+    let record = RunRecord::new(plan, spec, outcome);
+    write_json(&dir.join(RESULT_FILE), &record)?;
+    Ok(record.status)
+}
+
+fn finished(plan: &SweepPlan, spec: &RunSpec, out: &Path, retry_failed: bool) -> bool {
+    let path = run_dir(out, &spec.run_id).join(RESULT_FILE);
+    match read_record(&path) {
+        Some(r) => r.matches(plan, spec) && !(retry_failed && r.status == RunStatus::Failed),
+        None => false,
+    }
+}
+
+fn thread_pool(jobs: usize) -> Result<rayon::ThreadPool, SweepError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| SweepError::ThreadPool {
+            jobs,
+            msg: e.to_string(),
+        })
+}
+
+/// Executes the plan's runs (of one shard, if given) into `out` and writes `out/results.csv`.
+///
+/// Writes `out/sweep.json` first and removes a stale `out/results.csv`; finished runs (matching
+/// `result.json`) are skipped. Failed runs are recorded and do not stop the sweep.
+pub fn execute(
+    plan: &SweepPlan,
+    runner: &dyn Runner,
+    out: &Path,
+    opts: &ExecOptions,
+) -> Result<SweepSummary, SweepError> {
+    plan.validate()?;
+    let runs_dir = out.join(RUNS_DIR);
+    fs::create_dir_all(&runs_dir).map_err(|e| SweepError::io(&runs_dir, e))?;
+    let manifest = Manifest::of(plan, opts.shard.map(|s| s.to_string()));
+    write_json(&out.join(MANIFEST_FILE), &manifest)?;
+    let csv_path = out.join(RESULTS_FILE);
+    if csv_path.exists() {
+        fs::remove_file(&csv_path).map_err(|e| SweepError::io(&csv_path, e))?;
+    }
+    let selected: Vec<&RunSpec> = (plan.runs.iter())
+        .filter(|r| opts.shard.is_none_or(|s| s.owns(r.index)))
+        .collect();
+    let todo: Vec<&RunSpec> = (selected.iter().copied())
+        .filter(|r| !finished(plan, r, out, opts.retry_failed))
+        .collect();
+    let skipped = selected.len() - todo.len();
+    let bar = progress::bar(todo.len(), skipped, opts.progress);
+    let failed_now = AtomicUsize::new(0);
+    let jobs = if opts.jobs == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        opts.jobs
+    };
+    let outcomes: Vec<Option<Result<RunStatus, SweepError>>> = thread_pool(jobs)?.install(|| {
+        todo.par_iter()
+            .map(|spec| {
+                if is_cancelled(opts) {
+                    return None;
+                }
+                let result = run_one(plan, spec, runner, out);
+                if matches!(result, Ok(RunStatus::Failed)) {
+                    let f = failed_now.fetch_add(1, Ordering::SeqCst) + 1;
+                    bar.set_message(progress::message(skipped, f));
+                }
+                bar.inc(1);
+                Some(result)
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    let mut executed = 0;
+    for outcome in outcomes.into_iter().flatten() {
+        outcome?;
+        executed += 1;
+    }
+    if executed < todo.len() {
+        return Err(SweepError::Interrupted {
+            finished: skipped + executed,
+            remaining: todo.len() - executed,
+        });
+    }
+    summarize(plan, &selected, out, &manifest, skipped, executed)
+}
+
+/// Re-reads every selected record (so rows never depend on in-memory state) and writes the CSV.
+fn summarize(
+    plan: &SweepPlan,
+    selected: &[&RunSpec],
+    out: &Path,
+    manifest: &Manifest,
+    skipped: usize,
+    executed: usize,
+) -> Result<SweepSummary, SweepError> {
+    let mut records = Vec::with_capacity(selected.len());
+    for spec in selected {
+        let path = run_dir(out, &spec.run_id).join(RESULT_FILE);
+        match read_record(&path) {
+            Some(r) if r.matches(plan, spec) => records.push((spec.index, r)),
+            _ => {
+                return Err(SweepError::Json {
+                    path,
+                    msg: "result missing or not matching its run after the sweep".to_string(),
+                })
+            }
+        }
+    }
+    let rows: Vec<(usize, &RunRecord)> = records.iter().map(|(i, r)| (*i, r)).collect();
+    write_results(out, manifest, &rows)?;
+    let failures = (records.iter())
+        .filter(|(_, r)| r.status == RunStatus::Failed)
+        .map(|(i, r)| FailedRun {
+            index: *i,
+            run_id: r.run_id.clone(),
+            seed: r.seed,
+            error: r.error.clone().unwrap_or_default(),
+        })
+        .collect::<Vec<_>>();
+    Ok(SweepSummary {
+        total_runs: plan.runs.len(),
+        selected: selected.len(),
+        skipped,
+        executed,
+        ok: records.len() - failures.len(),
+        failures,
+        results_csv: out.join(RESULTS_FILE),
+    })
+}
