@@ -93,9 +93,6 @@ fn location_prefix(line: usize, col: usize) -> String {
 impl SweepError {
     /// Wraps an I/O error with the path it concerns.
     pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        SweepError::Io {
-            path: path.into(),
-            source,
-        }
+        SweepError::Io { path: path.into(), source }
     }
 }

@@ -18,10 +18,7 @@ use super::spec::{Axis, SweepSpec, Variant, MAX_RUNS};
 type Choice = Vec<(String, toml::Value)>;
 
 fn axis_choices(axis: &Axis) -> Vec<Choice> {
-    axis.values
-        .iter()
-        .map(|v| vec![(axis.path.clone(), v.clone())])
-        .collect()
+    axis.values.iter().map(|v| vec![(axis.path.clone(), v.clone())]).collect()
 }
 
 fn zip_choices(group: &[Axis]) -> Vec<Choice> {
@@ -40,11 +37,8 @@ impl SweepSpec {
     /// Label columns of `results.csv` in order: the variant column (`preset` or `series`), then
     /// every series axis path (first seen over series in order), grid paths, zip paths.
     pub fn label_columns(&self) -> Vec<String> {
-        let mut cols: Vec<String> = self
-            .variant_kind
-            .map(|k| k.column().to_string())
-            .into_iter()
-            .collect();
+        let mut cols: Vec<String> =
+            self.variant_kind.map(|k| k.column().to_string()).into_iter().collect();
         let paths = self
             .variants
             .iter()
@@ -67,17 +61,12 @@ impl SweepSpec {
             .map(|a| a.values.len())
             .chain(self.zips.iter().map(|g| g.first().map_or(1, |a| a.values.len())))
             .try_fold(self.seeds.len(), usize::checked_mul)?;
-        let per_variant = |v: &Variant| {
-            v.axes
-                .iter()
-                .try_fold(shared, |acc, a| acc.checked_mul(a.values.len()))
-        };
+        let per_variant =
+            |v: &Variant| v.axes.iter().try_fold(shared, |acc, a| acc.checked_mul(a.values.len()));
         let total = if self.variants.is_empty() {
             Some(shared)
         } else {
-            self.variants
-                .iter()
-                .try_fold(0usize, |acc, v| acc.checked_add(per_variant(v)?))
+            self.variants.iter().try_fold(0usize, |acc, v| acc.checked_add(per_variant(v)?))
         }?;
         (total <= MAX_RUNS).then_some(total)
     }
@@ -90,16 +79,9 @@ impl SweepSpec {
             )));
         }
         let label_columns = self.label_columns();
-        let implicit = [Variant {
-            name: String::new(),
-            overrides: Vec::new(),
-            axes: Vec::new(),
-        }];
-        let variants: &[Variant] = if self.variants.is_empty() {
-            &implicit
-        } else {
-            &self.variants
-        };
+        let implicit = [Variant { name: String::new(), overrides: Vec::new(), axes: Vec::new() }];
+        let variants: &[Variant] =
+            if self.variants.is_empty() { &implicit } else { &self.variants };
         let mut runs = Vec::new();
         for variant in variants {
             let mut levels: Vec<Vec<Choice>> = variant.axes.iter().map(axis_choices).collect();
@@ -119,7 +101,13 @@ impl SweepSpec {
         Ok(plan)
     }
 
-    fn push_runs(&self, variant: &Variant, combo: &[&Choice], cols: &[String], out: &mut Vec<RunSpec>) {
+    fn push_runs(
+        &self,
+        variant: &Variant,
+        combo: &[&Choice],
+        cols: &[String],
+        out: &mut Vec<RunSpec>,
+    ) {
         let mut overrides = variant.overrides.clone();
         let mut labels = BTreeMap::new();
         if let Some(kind) = self.variant_kind {

@@ -12,8 +12,8 @@ use std::path::{Path, PathBuf};
 
 use super::error::SweepError;
 use super::store::{
-    read_manifest, read_record, run_dir, write_json, Manifest, RunRecord, RunStatus,
-    MANIFEST_FILE, RECORD_SCHEMA_VERSION, RESULT_FILE,
+    read_manifest, read_record, run_dir, write_json, Manifest, RunRecord, RunStatus, MANIFEST_FILE,
+    RECORD_SCHEMA_VERSION, RESULT_FILE,
 };
 use super::table::{write_results, RESULTS_FILE};
 
@@ -130,18 +130,13 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, SweepError> {
     check_manifests(dirs, &manifests)?;
     let found = collect(dirs, &manifests)?;
     let plan = &manifests[0];
-    let missing: Vec<(usize, String)> = (plan.runs.iter())
-        .filter(|(i, _)| !found.contains_key(i))
-        .cloned()
-        .collect();
+    let missing: Vec<(usize, String)> =
+        (plan.runs.iter()).filter(|(i, _)| !found.contains_key(i)).cloned().collect();
     if !missing.is_empty() {
         return Err(missing_error(&missing, plan.runs.len(), shard_count(&manifests)));
     }
     std::fs::create_dir_all(out).map_err(|e| SweepError::io(out, e))?;
-    let merged = Manifest {
-        shard: None,
-        ..plan.clone()
-    };
+    let merged = Manifest { shard: None, ..plan.clone() };
     let rows: Vec<(usize, &RunRecord)> = found.iter().map(|(i, (r, _))| (*i, r)).collect();
     write_results(out, &merged, &rows)?;
     write_json(&out.join(MANIFEST_FILE), &merged)?;

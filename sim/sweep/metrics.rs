@@ -115,11 +115,7 @@ pub fn format_float(x: f64) -> String {
         return "0".to_string();
     }
     let sci = format!("{:.*e}", FLOAT_SIGNIFICANT_DIGITS - 1, x);
-    let exponent: i32 = sci
-        .rsplit('e')
-        .next()
-        .and_then(|e| e.parse().ok())
-        .unwrap_or(0);
+    let exponent: i32 = sci.rsplit('e').next().and_then(|e| e.parse().ok()).unwrap_or(0);
     let rounded: f64 = sci.parse().unwrap_or(x);
     if (-5..15).contains(&exponent) {
         format!("{rounded}")

@@ -53,8 +53,7 @@ fn apply_one(base: &mut toml::Table, path: &str, value: toml::Value) -> Result<(
     for (depth, seg) in parents.iter().enumerate() {
         node = node.child(seg).map_err(|m| override_err(path, &at(&segs, depth, &m)))?;
     }
-    node.set(last, value)
-        .map_err(|m| override_err(path, &at(&segs, parents.len(), &m)))
+    node.set(last, value).map_err(|m| override_err(path, &at(&segs, parents.len(), &m)))
 }
 
 fn at(segs: &[&str], depth: usize, msg: &str) -> String {
@@ -62,10 +61,7 @@ fn at(segs: &[&str], depth: usize, msg: &str) -> String {
 }
 
 fn override_err(path: &str, msg: &str) -> SweepError {
-    SweepError::Override {
-        path: path.to_string(),
-        msg: msg.to_string(),
-    }
+    SweepError::Override { path: path.to_string(), msg: msg.to_string() }
 }
 
 enum TableOrArray<'a> {
@@ -74,9 +70,7 @@ enum TableOrArray<'a> {
 }
 
 fn index_of(seg: &str, len: usize) -> Result<usize, String> {
-    let i: usize = seg
-        .parse()
-        .map_err(|_| format!("'{seg}' is not an index of an array"))?;
+    let i: usize = seg.parse().map_err(|_| format!("'{seg}' is not an index of an array"))?;
     if i >= len {
         return Err(format!("index {i} is past the end of an array of {len}"));
     }
@@ -87,10 +81,7 @@ fn descend(value: &mut toml::Value) -> Result<TableOrArray<'_>, String> {
     match value {
         toml::Value::Table(t) => Ok(TableOrArray::Table(t)),
         toml::Value::Array(a) => Ok(TableOrArray::Array(a)),
-        other => Err(format!(
-            "holds a value of type {}, not a table or array",
-            other.type_str()
-        )),
+        other => Err(format!("holds a value of type {}, not a table or array", other.type_str())),
     }
 }
 

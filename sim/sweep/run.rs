@@ -65,11 +65,7 @@ pub fn run_hash(seed: u64, overrides: &[(String, toml::Value)]) -> String {
 fn sanitize(text: &str) -> String {
     let mut out = String::new();
     for c in text.chars() {
-        let c = if c.is_ascii_alphanumeric() || c == '.' || c == '-' {
-            c
-        } else {
-            '-'
-        };
+        let c = if c.is_ascii_alphanumeric() || c == '.' || c == '-' { c } else { '-' };
         if !(c == '-' && out.ends_with('-')) {
             out.push(c);
         }
@@ -119,9 +115,7 @@ pub fn run_id(
 pub(crate) fn valid_run_id(id: &str) -> bool {
     !id.is_empty()
         && !id.starts_with('.')
-        && id
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '.' || c == '-' || c == '_')
+        && id.chars().all(|c| c.is_ascii_alphanumeric() || c == '.' || c == '-' || c == '_')
 }
 
 impl SweepPlan {

@@ -38,19 +38,13 @@ impl Shard {
 }
 
 fn shard_err(given: &str, msg: &str) -> SweepError {
-    SweepError::Shard {
-        given: given.to_string(),
-        msg: msg.to_string(),
-    }
+    SweepError::Shard { given: given.to_string(), msg: msg.to_string() }
 }
 
 /// Parses `"K/N"`, e.g. `"3/8"` (surrounding spaces allowed).
 pub fn parse_shard(text: &str) -> Result<Shard, SweepError> {
     let expected = "expected K/N with whole numbers 1 <= K <= N, e.g. 3/8";
-    let (k, n) = text
-        .trim()
-        .split_once('/')
-        .ok_or_else(|| shard_err(text, expected))?;
+    let (k, n) = text.trim().split_once('/').ok_or_else(|| shard_err(text, expected))?;
     let num = |s: &str| s.trim().parse::<usize>().map_err(|_| shard_err(text, expected));
     Shard::new(num(k)?, num(n)?).map_err(|e| match e {
         SweepError::Shard { msg, .. } => shard_err(text, &msg),

@@ -84,10 +84,7 @@ pub struct RunRecord {
 
 /// Overrides of a spec as stored in a record.
 pub(crate) fn override_texts(spec: &RunSpec) -> Vec<(String, String)> {
-    spec.overrides
-        .iter()
-        .map(|(p, v)| (p.clone(), value_repr(v)))
-        .collect()
+    spec.overrides.iter().map(|(p, v)| (p.clone(), value_repr(v))).collect()
 }
 
 impl RunRecord {
@@ -183,10 +180,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SweepError> {
 
 /// Writes a value as pretty JSON (with a final newline), atomically.
 pub(crate) fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), SweepError> {
-    let mut text = serde_json::to_string_pretty(value).map_err(|e| SweepError::Json {
-        path: path.to_path_buf(),
-        msg: e.to_string(),
-    })?;
+    let mut text = serde_json::to_string_pretty(value)
+        .map_err(|e| SweepError::Json { path: path.to_path_buf(), msg: e.to_string() })?;
     text.push('\n');
     write_atomic(path, text.as_bytes())
 }
@@ -202,8 +197,5 @@ pub fn read_record(path: &Path) -> Option<RunRecord> {
 pub fn read_manifest(dir: &Path) -> Result<Manifest, SweepError> {
     let path = dir.join(MANIFEST_FILE);
     let text = fs::read_to_string(&path).map_err(|e| SweepError::io(&path, e))?;
-    serde_json::from_str(&text).map_err(|e| SweepError::Json {
-        path,
-        msg: e.to_string(),
-    })
+    serde_json::from_str(&text).map_err(|e| SweepError::Json { path, msg: e.to_string() })
 }

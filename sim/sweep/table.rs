@@ -55,9 +55,8 @@ fn metric_columns(plan: &Manifest, rows: &[Row<'_>]) -> Vec<(String, String)> {
 /// The bytes of `results.csv` for these rows (which must be in run-index order).
 pub(crate) fn results_csv(plan: &Manifest, rows: &[Row<'_>]) -> Result<Vec<u8>, csv::Error> {
     let metrics = metric_columns(plan, rows);
-    let mut w = csv::WriterBuilder::new()
-        .terminator(csv::Terminator::Any(b'\n'))
-        .from_writer(Vec::new());
+    let mut w =
+        csv::WriterBuilder::new().terminator(csv::Terminator::Any(b'\n')).from_writer(Vec::new());
     let mut header: Vec<&str> = FIXED_COLUMNS.to_vec();
     header.extend(plan.label_columns.iter().map(String::as_str));
     header.extend(metrics.iter().map(|(_, h)| h.as_str()));
@@ -85,7 +84,11 @@ pub(crate) fn results_csv(plan: &Manifest, rows: &[Row<'_>]) -> Result<Vec<u8>, 
 }
 
 /// Writes `results.csv` into `dir` atomically.
-pub(crate) fn write_results(dir: &Path, plan: &Manifest, rows: &[Row<'_>]) -> Result<(), SweepError> {
+pub(crate) fn write_results(
+    dir: &Path,
+    plan: &Manifest,
+    rows: &[Row<'_>],
+) -> Result<(), SweepError> {
     let path = dir.join(RESULTS_FILE);
     let bytes = results_csv(plan, rows).map_err(|e| SweepError::io(&path, e.into()))?;
     write_atomic(&path, &bytes)

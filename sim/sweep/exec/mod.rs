@@ -136,10 +136,7 @@ fn thread_pool(jobs: usize) -> Result<rayon::ThreadPool, SweepError> {
     rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
-        .map_err(|e| SweepError::ThreadPool {
-            jobs,
-            msg: e.to_string(),
-        })
+        .map_err(|e| SweepError::ThreadPool { jobs, msg: e.to_string() })
 }
 
 /// Executes the plan's runs (of one shard, if given) into `out` and writes `out/results.csv`.
@@ -161,12 +158,10 @@ pub fn execute(
     if csv_path.exists() {
         fs::remove_file(&csv_path).map_err(|e| SweepError::io(&csv_path, e))?;
     }
-    let selected: Vec<&RunSpec> = (plan.runs.iter())
-        .filter(|r| opts.shard.is_none_or(|s| s.owns(r.index)))
-        .collect();
-    let todo: Vec<&RunSpec> = (selected.iter().copied())
-        .filter(|r| !finished(plan, r, out, opts.retry_failed))
-        .collect();
+    let selected: Vec<&RunSpec> =
+        (plan.runs.iter()).filter(|r| opts.shard.is_none_or(|s| s.owns(r.index))).collect();
+    let todo: Vec<&RunSpec> =
+        (selected.iter().copied()).filter(|r| !finished(plan, r, out, opts.retry_failed)).collect();
     let skipped = selected.len() - todo.len();
     let bar = progress::bar(todo.len(), skipped, opts.progress);
     let failed_now = AtomicUsize::new(0);

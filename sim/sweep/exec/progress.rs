@@ -7,8 +7,7 @@ use std::io::IsTerminal;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-const TEMPLATE: &str =
-    "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} runs, ETA {eta} {msg}";
+const TEMPLATE: &str = "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} runs, ETA {eta} {msg}";
 
 /// A bar over `todo` runs; `skipped` finished runs are named in its message.
 pub(crate) fn bar(todo: usize, skipped: usize, enabled: bool) -> ProgressBar {

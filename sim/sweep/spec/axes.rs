@@ -19,6 +19,9 @@ pub(crate) struct Leaf<'t> {
     pub value: &'t toml::Value,
 }
 
+/// An axis with the key path it was written at.
+pub(crate) type Located = (Axis, Vec<Seg>);
+
 /// `segs` extended by one key.
 pub(crate) fn child(segs: &[Seg], key: &str) -> Vec<Seg> {
     let mut out = segs.to_vec();
@@ -77,18 +80,10 @@ impl Ctx<'_> {
             if key.split('.').any(str::is_empty) {
                 return Err(self.err(&here, "empty segment in dotted path"));
             }
-            let path = if prefix.is_empty() {
-                key.clone()
-            } else {
-                format!("{prefix}.{key}")
-            };
+            let path = if prefix.is_empty() { key.clone() } else { format!("{prefix}.{key}") };
             match value {
                 toml::Value::Table(sub) => self.flatten(sub, &here, &path, out)?,
-                _ => out.push(Leaf {
-                    path,
-                    segs: here,
-                    value,
-                }),
+                _ => out.push(Leaf { path, segs: here, value }),
             }
         }
         Ok(())
@@ -99,7 +94,7 @@ impl Ctx<'_> {
         &self,
         value: Option<&toml::Value>,
         segs: &[Seg],
-    ) -> Result<Vec<(Axis, Vec<Seg>)>, SweepError> {
+    ) -> Result<Vec<Located>, SweepError> {
         let Some(value) = value else {
             return Ok(Vec::new());
         };
@@ -112,10 +107,7 @@ impl Ctx<'_> {
         };
         let mut leaves = Vec::new();
         self.flatten(table, segs, "", &mut leaves)?;
-        leaves
-            .into_iter()
-            .map(|leaf| Ok((self.value_list(&leaf, true)?, leaf.segs)))
-            .collect()
+        leaves.into_iter().map(|leaf| Ok((self.value_list(&leaf, true)?, leaf.segs))).collect()
     }
 
     /// Checks that a leaf is a non-empty list (with distinct values when `distinct`).
@@ -136,15 +128,15 @@ impl Ctx<'_> {
         if distinct {
             for (i, v) in values.iter().enumerate() {
                 if values[..i].contains(v) {
-                    let msg = format!("duplicate value {}: the values of an axis must differ", value_repr(v));
+                    let msg = format!(
+                        "duplicate value {}: the values of an axis must differ",
+                        value_repr(v)
+                    );
                     return Err(self.err(&elem(&leaf.segs, i), msg));
                 }
             }
         }
-        Ok(Axis {
-            path: leaf.path.clone(),
-            values: values.clone(),
-        })
+        Ok(Axis { path: leaf.path.clone(), values: values.clone() })
     }
 
     /// `[[sweep.zip]]`: groups of equal-length lists that advance together.
@@ -152,7 +144,7 @@ impl Ctx<'_> {
         &self,
         value: Option<&toml::Value>,
         segs: &[Seg],
-    ) -> Result<Vec<Vec<(Axis, Vec<Seg>)>>, SweepError> {
+    ) -> Result<Vec<Vec<Located>>, SweepError> {
         let Some(value) = value else {
             return Ok(Vec::new());
         };
@@ -172,17 +164,13 @@ impl Ctx<'_> {
         Ok(out)
     }
 
-    fn zip_group(
-        &self,
-        table: &toml::Table,
-        segs: &[Seg],
-    ) -> Result<Vec<(Axis, Vec<Seg>)>, SweepError> {
+    fn zip_group(&self, table: &toml::Table, segs: &[Seg]) -> Result<Vec<Located>, SweepError> {
         let mut leaves = Vec::new();
         self.flatten(table, segs, "", &mut leaves)?;
         if leaves.is_empty() {
             return Err(self.err(segs, "empty zip group: give at least one path = [values]"));
         }
-        let mut axes: Vec<(Axis, Vec<Seg>)> = Vec::new();
+        let mut axes: Vec<Located> = Vec::new();
         for leaf in &leaves {
             let axis = self.value_list(leaf, false)?;
             if let Some((first, _)) = axes.first() {

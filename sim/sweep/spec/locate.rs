@@ -79,9 +79,7 @@ impl<'a> Node<'a> {
 impl Locator {
     /// Parses `source`; an unparsable source gives a locator that knows no location.
     pub(crate) fn new(source: &str) -> Self {
-        Locator {
-            doc: ImDocument::parse(source.to_string()).ok(),
-        }
+        Locator { doc: ImDocument::parse(source.to_string()).ok() }
     }
 
     /// Byte span of the last segment of `segs` (key or element), if found.

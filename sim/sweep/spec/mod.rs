@@ -82,3 +82,6 @@ pub struct SweepSpec {
     /// `[[sweep.zip]]` groups in file order; the axes of one group have equal lengths.
     pub zips: Vec<Vec<Axis>>,
 }
+
+#[cfg(test)]
+mod tests;

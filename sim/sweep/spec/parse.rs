@@ -2,9 +2,9 @@
 
 use std::collections::BTreeMap;
 
-use super::axes::{child, elem, Ctx, Leaf};
+use super::axes::{child, elem, Ctx, Leaf, Located};
 use super::locate::{Locator, Seg};
-use super::{Axis, SweepSpec, Variant, VariantKind, DEFAULT_SEED, MAX_RUNS};
+use super::{SweepSpec, Variant, VariantKind, DEFAULT_SEED, MAX_RUNS};
 use crate::sweep::error::SweepError;
 
 type Overrides = Vec<(String, toml::Value)>;
@@ -16,15 +16,8 @@ const SERIES_KEYS: &str = "name, preset, overrides, axes";
 ///
 /// `table` is the content of `[sweep]`; `file` names the scenario in errors; `source` is the
 /// scenario text, used only to locate keys (`file:line:col`) and to keep file order.
-pub fn parse_sweep(
-    table: &toml::Table,
-    file: &str,
-    source: &str,
-) -> Result<SweepSpec, SweepError> {
-    let ctx = Ctx {
-        file,
-        loc: Locator::new(source),
-    };
+pub fn parse_sweep(table: &toml::Table, file: &str, source: &str) -> Result<SweepSpec, SweepError> {
+    let ctx = Ctx { file, loc: Locator::new(source) };
     let root = vec![Seg::Key("sweep".to_string())];
     for (key, _) in ctx.ordered(table, &root) {
         if !KEYS.split(", ").any(|k| k == key) {
@@ -60,10 +53,7 @@ pub fn parse_sweep(
         variant_kind,
         variants,
         grid: grid.into_iter().map(|(a, _)| a).collect(),
-        zips: zips
-            .into_iter()
-            .map(|g| g.into_iter().map(|(a, _)| a).collect())
-            .collect(),
+        zips: zips.into_iter().map(|g| g.into_iter().map(|(a, _)| a).collect()).collect(),
     })
 }
 
@@ -167,10 +157,10 @@ fn preset_ref<'p>(
     };
     match presets.get(name) {
         Some(ov) => Ok((name.clone(), ov)),
-        None => Err(ctx.err(
-            segs,
-            format!("no preset '{name}' in [sweep.presets]; defined: {}", known()),
-        )),
+        None => {
+            Err(ctx
+                .err(segs, format!("no preset '{name}' in [sweep.presets]; defined: {}", known())))
+        }
     }
 }
 
@@ -192,16 +182,12 @@ fn parse_selection(
         if out.iter().any(|p| p.name == name) {
             return Err(ctx.err(&elem(segs, i), format!("preset '{name}' selected twice")));
         }
-        out.push(Variant {
-            name,
-            overrides: ov.clone(),
-            axes: Vec::new(),
-        });
+        out.push(Variant { name, overrides: ov.clone(), axes: Vec::new() });
     }
     Ok(out)
 }
 
-type SeriesAxes = Vec<(Axis, Vec<Seg>)>;
+type SeriesAxes = Vec<Located>;
 
 fn parse_series(
     ctx: &Ctx<'_>,
@@ -267,11 +253,7 @@ fn parse_one_series(
         None => {}
     }
     let axes = ctx.axes(t.get("axes"), &child(segs, "axes"))?;
-    let variant = Variant {
-        name,
-        overrides,
-        axes: axes.iter().map(|(a, _)| a.clone()).collect(),
-    };
+    let variant = Variant { name, overrides, axes: axes.iter().map(|(a, _)| a.clone()).collect() };
     Ok((variant, axes))
 }
 
@@ -279,10 +261,10 @@ fn parse_one_series(
 fn check_swept_once(
     ctx: &Ctx<'_>,
     series_axes: &[SeriesAxes],
-    grid: &[(Axis, Vec<Seg>)],
-    zips: &[Vec<(Axis, Vec<Seg>)>],
+    grid: &[Located],
+    zips: &[Vec<Located>],
 ) -> Result<(), SweepError> {
-    let mut shared: Vec<&(Axis, Vec<Seg>)> = grid.iter().collect();
+    let mut shared: Vec<&Located> = grid.iter().collect();
     shared.extend(zips.iter().flatten());
     for (i, (axis, segs)) in shared.iter().enumerate() {
         if shared[..i].iter().any(|(a, _)| a.path == axis.path) {
