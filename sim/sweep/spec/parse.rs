@@ -47,6 +47,16 @@ pub fn parse_sweep(table: &toml::Table, file: &str, source: &str) -> Result<Swee
     let grid = ctx.axes(table.get("grid"), &child(&root, "grid"))?;
     let zips = ctx.zips(table.get("zip"), &child(&root, "zip"))?;
     check_swept_once(&ctx, &variant_axes, &grid, &zips)?;
+    if let Some(kind) = variant_kind {
+        let all = variant_axes.iter().flatten().chain(&grid).chain(zips.iter().flatten());
+        if let Some((_, segs)) = all.into_iter().find(|(a, _)| a.path == kind.column()) {
+            let msg = format!(
+                "'{}' is the label column of the variant axis and cannot also be a swept path",
+                kind.column()
+            );
+            return Err(ctx.err(segs, msg));
+        }
+    }
     Ok(SweepSpec {
         seeds,
         seeds_given,

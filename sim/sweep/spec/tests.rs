@@ -85,6 +85,10 @@ fn variant_axis_errors() {
             "key 'sweep.series[0].axes.a': 'a' is swept twice",
         ),
         ("[sweep.presets]\np = 3\n", "s.toml:2:1: key 'sweep.presets.p': a preset is a table"),
+        (
+            "[[sweep.series]]\nname = \"s\"\n[sweep.grid]\nseries = [1]\n",
+            "s.toml:4:1: key 'sweep.grid.series': 'series' is the label column",
+        ),
     ];
     for (src, want) in cases {
         let got = parse(src).map(|_| "valid".to_string()).unwrap_or_else(|e| e);
