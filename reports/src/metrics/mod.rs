@@ -26,6 +26,15 @@ pub enum MetricError {
     /// Timestamps must be non-decreasing for association.
     #[error("{what} timestamps are not sorted at position {position}")]
     UnsortedTimestamps { what: &'static str, position: usize },
+    /// Two entries of one frame carry the same id.
+    #[error("duplicate {what} id {id} in frame {frame}")]
+    DuplicateId { what: &'static str, frame: u32, id: u32 },
+    /// A value that must be finite is NaN or infinite.
+    #[error("{what} must be finite, got {value}")]
+    NonFinite { what: &'static str, value: f64 },
+    /// Rows of a matrix have different lengths.
+    #[error("{what}: row {row} has {len} entries, expected {expected}")]
+    RaggedMatrix { what: &'static str, row: usize, len: usize, expected: usize },
     /// A parameter is outside its valid domain.
     #[error("invalid parameter {name}: {reason}")]
     InvalidParameter { name: &'static str, reason: String },

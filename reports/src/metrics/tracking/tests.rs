@@ -1,0 +1,177 @@
+//! Hand-computed CLEAR-MOT, Hungarian and RMSE cases. Tolerance 1e-9.
+
+use super::*;
+use std::f64::consts::{FRAC_PI_2, PI};
+
+const TOL: f64 = 1e-9;
+
+fn obj(id: u32, x: f64, y: f64) -> TrackObject {
+    TrackObject::new(id, x, y, 0.0, 0.0)
+}
+
+fn tf(frame: u32, gt: &[TrackObject], hyp: &[TrackObject]) -> TrackFrame {
+    TrackFrame { frame, ground_truth: gt.to_vec(), hypotheses: hyp.to_vec() }
+}
+
+fn run(frames: &[TrackFrame]) -> ClearMotResult {
+    match clear_mot(frames, &ClearMotParams::default()) {
+        Ok(r) => r,
+        Err(e) => panic!("clear_mot failed: {e}"),
+    }
+}
+
+fn close(a: Option<f64>, b: f64) -> bool {
+    a.is_some_and(|a| (a - b).abs() < TOL)
+}
+
+fn brute_force_min(cost: &[Vec<f64>]) -> f64 {
+    // Rows <= cols: try every injective map of rows to columns.
+    fn rec(cost: &[Vec<f64>], row: usize, used: &mut Vec<bool>) -> f64 {
+        if row == cost.len() {
+            return 0.0;
+        }
+        let mut best = f64::INFINITY;
+        for j in 0..used.len() {
+            if !used[j] {
+                used[j] = true;
+                best = best.min(cost[row][j] + rec(cost, row + 1, used));
+                used[j] = false;
+            }
+        }
+        best
+    }
+    rec(cost, 0, &mut vec![false; cost[0].len()])
+}
+
+fn assignment_cost(cost: &[Vec<f64>], a: &[Option<usize>]) -> f64 {
+    a.iter().enumerate().filter_map(|(i, j)| j.map(|j| cost[i][j])).sum()
+}
+
+#[test]
+fn hungarian_hand_computed_3x3() {
+    // Optimum: row0 -> col1 (1), row1 -> col0 (2), row2 -> col2 (2), total 5.
+    let cost = vec![vec![4.0, 1.0, 3.0], vec![2.0, 0.0, 5.0], vec![3.0, 2.0, 2.0]];
+    assert_eq!(hungarian(&cost), Ok(vec![Some(1), Some(0), Some(2)]));
+}
+
+#[test]
+fn hungarian_rectangular_both_ways() {
+    let wide = vec![vec![5.0, 1.0, 9.0], vec![1.0, 2.0, 9.0]];
+    assert_eq!(hungarian(&wide), Ok(vec![Some(1), Some(0)]));
+    let tall = vec![vec![5.0, 1.0], vec![1.0, 2.0], vec![0.5, 0.6]];
+    // Best two-of-three: row0 -> col1 (1) + row2 -> col0 (0.5) = 1.5.
+    assert_eq!(hungarian(&tall), Ok(vec![Some(1), None, Some(0)]));
+    assert_eq!(hungarian(&[]), Ok(vec![]));
+}
+
+#[test]
+fn hungarian_matches_brute_force_on_fixed_matrices() {
+    for k in 0..40u64 {
+        let (n, m) = (1 + (k % 4) as usize, 1 + (k % 4) as usize + (k % 3) as usize);
+        let cost: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                (0..m)
+                    .map(|j| (((i as u64 * 37 + j as u64 * 101 + k * 53) % 97) as f64) * 0.25)
+                    .collect()
+            })
+            .collect();
+        let a = hungarian(&cost).unwrap_or_default();
+        let got = assignment_cost(&cost, &a);
+        let want = brute_force_min(&cost);
+        assert!((got - want).abs() < TOL, "case k={k}: hungarian {got} vs brute force {want}");
+    }
+}
+
+#[test]
+fn hungarian_rejects_ragged_and_non_finite() {
+    assert!(hungarian(&[vec![1.0, 2.0], vec![1.0]]).is_err());
+    assert!(hungarian(&[vec![f64::NAN]]).is_err());
+}
+
+#[test]
+fn perfect_tracking() {
+    let frames: Vec<TrackFrame> =
+        (0..3).map(|f| tf(f, &[obj(1, f as f64, 0.0)], &[obj(7, f as f64, 0.0)])).collect();
+    let r = run(&frames);
+    assert!(close(r.mota, 1.0) && close(r.motp_m, 0.0));
+    assert_eq!((r.num_switches, r.num_fragmentations, r.mostly_tracked), (0, 0, 1));
+}
+
+#[test]
+fn id_switch_counts_once() {
+    let frames = [
+        tf(0, &[obj(1, 0.0, 0.0)], &[obj(10, 0.0, 0.0)]),
+        tf(1, &[obj(1, 1.0, 0.0)], &[obj(10, 1.0, 0.0)]),
+        tf(2, &[obj(1, 2.0, 0.0)], &[obj(11, 2.0, 0.0)]),
+        tf(3, &[obj(1, 3.0, 0.0)], &[obj(11, 3.0, 0.0)]),
+    ];
+    let r = run(&frames);
+    assert_eq!(r.num_switches, 1);
+    assert!(close(r.mota, 1.0 - 1.0 / 4.0), "mota {:?}", r.mota);
+}
+
+#[test]
+fn match_continuity_beats_a_closer_newcomer() {
+    // Frame 1: hyp 1 continues at 1.5 m (within the gate) although hyp 2 is at 0.1 m.
+    let frames = [
+        tf(0, &[obj(1, 0.0, 0.0)], &[obj(1, 0.0, 0.0)]),
+        tf(1, &[obj(1, 0.0, 0.0)], &[obj(1, 1.5, 0.0), obj(2, 0.1, 0.0)]),
+    ];
+    let r = run(&frames);
+    assert_eq!((r.num_switches, r.num_false_positives, r.num_matches), (0, 1, 2));
+    assert!(close(r.motp_m, 0.75) && close(r.mota, 0.5));
+}
+
+#[test]
+fn fragmented_track() {
+    // Matched, matched, missed, matched, missed: one fragmentation (the final miss is after the
+    // last match), FN 2, MOTA 1 - 2/5, matched 3/5 -> partially tracked.
+    let hyp = |f: u32| if f == 2 || f == 4 { vec![] } else { vec![obj(5, 0.0, 0.0)] };
+    let frames: Vec<TrackFrame> = (0..5).map(|f| tf(f, &[obj(1, 0.0, 0.0)], &hyp(f))).collect();
+    let r = run(&frames);
+    assert_eq!((r.num_fragmentations, r.num_misses, r.partially_tracked), (1, 2, 1));
+    assert!(close(r.mota, 0.6));
+}
+
+#[test]
+fn gate_is_inclusive_at_two_metres() {
+    let r = run(&[tf(0, &[obj(1, 0.0, 0.0)], &[obj(1, 2.0, 0.0)])]);
+    assert_eq!(r.num_matches, 1);
+    let r = run(&[tf(0, &[obj(1, 0.0, 0.0)], &[obj(1, 2.0 + 1e-6, 0.0)])]);
+    assert_eq!((r.num_matches, r.num_misses, r.num_false_positives, r.mostly_lost), (0, 1, 1, 1));
+    assert!(close(r.mota, -1.0) && r.motp_m.is_none());
+}
+
+#[test]
+fn no_ground_truth_leaves_mota_undefined() {
+    let r = run(&[tf(0, &[], &[obj(1, 0.0, 0.0)])]);
+    assert_eq!((r.mota, r.num_false_positives), (None, 1));
+}
+
+#[test]
+fn duplicate_ids_are_rejected() {
+    let res =
+        clear_mot(&[tf(3, &[obj(1, 0.0, 0.0), obj(1, 5.0, 0.0)], &[])], &ClearMotParams::default());
+    assert!(matches!(res, Err(crate::metrics::MetricError::DuplicateId { frame: 3, id: 1, .. })));
+}
+
+#[test]
+fn per_object_rmse_in_heading_frame() {
+    // Frame 0: GT heading +y, estimate offset (0.6, 1.2): longitudinal 1.2, lateral -0.6,
+    // yaw +0.1, speed +2. Frame 1: yaw 3.1 vs -3.1 wraps to 2 pi - 6.2, speed -2.
+    let gt0 = TrackObject::new(4, 0.0, 0.0, FRAC_PI_2, 10.0);
+    let hyp0 = TrackObject::new(9, 0.6, 1.2, FRAC_PI_2 + 0.1, 12.0);
+    let gt1 = TrackObject::new(4, 10.0, 0.0, 3.1, 10.0);
+    let hyp1 = TrackObject::new(9, 10.0, 0.0, -3.1, 8.0);
+    let r = run(&[tf(0, &[gt0], &[hyp0]), tf(1, &[gt1], &[hyp1])]);
+    let per = per_object_rmse(&r.matches);
+    assert_eq!(per.len(), 1);
+    let e = per[0].rmse;
+    let yaw1 = 2.0 * PI - 6.2;
+    assert_eq!((per[0].gt_id, e.num_matches), (4, 2));
+    assert!((e.longitudinal_m - (1.44f64 / 2.0).sqrt()).abs() < TOL, "{e:?}");
+    assert!((e.lateral_m - (0.36f64 / 2.0).sqrt()).abs() < TOL, "{e:?}");
+    assert!((e.yaw_rad - ((0.01 + yaw1 * yaw1) / 2.0).sqrt()).abs() < TOL, "{e:?}");
+    assert!((e.speed_mps - 2.0).abs() < TOL, "{e:?}");
+    assert!(pooled_rmse(&[]).is_none());
+}
