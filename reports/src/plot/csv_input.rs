@@ -1,0 +1,76 @@
+//! Plots straight from a tidy CSV (one row per run: policy, seed, budget, metrics, ...).
+
+use super::{aggregate_rows, plot_tradeoff, PlotError, Spread};
+use std::path::{Path, PathBuf};
+
+/// Files written and how many rows were used or skipped.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CsvPlotSummary {
+    pub files: Vec<PathBuf>,
+    pub rows_used: usize,
+    /// Rows whose x or y cell is missing, empty or not a finite number.
+    pub rows_skipped: usize,
+}
+
+fn column(headers: &csv::StringRecord, name: &str) -> Result<usize, PlotError> {
+    headers.iter().position(|h| h == name).ok_or_else(|| PlotError::UnknownColumn {
+        column: name.to_string(),
+        valid: headers.iter().map(str::to_string).collect(),
+    })
+}
+
+/// Reads `csv_path`, groups rows by `by_col` (one line each, in order of first appearance; one
+/// line for all rows without it) and by equal x, and draws mean with min-max error bars over the
+/// remaining rows (e.g. seeds) into `<out_stem>.png` / `.svg`. Rows with a missing or
+/// non-numeric x or y are skipped and counted (the count appears in the title).
+pub fn plot_from_csv(
+    csv_path: &Path,
+    x_col: &str,
+    y_col: &str,
+    by_col: Option<&str>,
+    out_stem: &Path,
+) -> Result<Vec<PathBuf>, PlotError> {
+    plot_from_csv_summary(csv_path, x_col, y_col, by_col, out_stem).map(|s| s.files)
+}
+
+/// [`plot_from_csv`], also returning the row counts.
+pub fn plot_from_csv_summary(
+    csv_path: &Path,
+    x_col: &str,
+    y_col: &str,
+    by_col: Option<&str>,
+    out_stem: &Path,
+) -> Result<CsvPlotSummary, PlotError> {
+    let mut rdr =
+        csv::ReaderBuilder::new().flexible(true).trim(csv::Trim::All).from_path(csv_path)?;
+    let headers = rdr.headers()?.clone();
+    let (xi, yi) = (column(&headers, x_col)?, column(&headers, y_col)?);
+    let bi = by_col.map(|b| column(&headers, b)).transpose()?;
+    let (mut rows, mut skipped) = (Vec::new(), 0usize);
+    for rec in rdr.records() {
+        let rec = rec?;
+        let num =
+            |i: usize| rec.get(i).and_then(|s| s.parse::<f64>().ok()).filter(|v| v.is_finite());
+        let label = match (by_col, bi) {
+            (Some(b), Some(i)) => format!("{b}={}", rec.get(i).unwrap_or("")),
+            _ => y_col.to_string(),
+        };
+        match (num(xi), num(yi)) {
+            (Some(x), Some(y)) => rows.push((label, x, y)),
+            _ => skipped += 1,
+        }
+    }
+    if rows.is_empty() {
+        return Err(PlotError::NoData(format!(
+            "no numeric ({x_col}, {y_col}) row in {}",
+            csv_path.display()
+        )));
+    }
+    let series = aggregate_rows(&rows, Spread::MinMax);
+    let mut title = format!("{y_col} vs {x_col} (mean, min-max)");
+    if skipped > 0 {
+        title.push_str(&format!(", {skipped} rows skipped"));
+    }
+    let files = plot_tradeoff(&title, x_col, y_col, &series, out_stem)?;
+    Ok(CsvPlotSummary { files, rows_used: rows.len(), rows_skipped: skipped })
+}
