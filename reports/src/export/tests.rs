@@ -45,6 +45,10 @@ fn tum_reader_skips_comments_and_rejects_bad_lines() {
         read_tum("x 1 2 0 0 0 0 1\n".as_bytes()),
         Err(ExportError::Parse { line: 1, .. })
     ));
+    // A scaled yaw-only quaternion (x2) still reads as yaw pi/2.
+    let q = ok(read_tum("1 0 0 0 0 0 1.414213562 1.414213562\n".as_bytes()));
+    assert!((q[0].pose.yaw_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{:?}", q[0]);
+    assert!(read_tum("1 0 0 0 0 0 0 0\n".as_bytes()).is_err());
     assert_eq!(parse_seconds("1.5e-3"), Some(1_500_000));
     assert_eq!(parse_seconds("-1.0"), None);
 }

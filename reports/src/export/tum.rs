@@ -1,6 +1,6 @@
 //! TUM trajectory files: `t x y z qx qy qz qw` per line, `t` in seconds. A planar pose is
 //! written with `z = 0` and the yaw-only quaternion `(0, 0, sin(yaw/2), cos(yaw/2))`. The
-//! reader takes the yaw of any unit quaternion (`atan2(2(qw qz + qx qy), 1 - 2(qy^2 + qz^2))`)
+//! reader normalises the quaternion and takes its yaw (`atan2(2(qw qz + qx qy), 1 - 2(qy^2 + qz^2))`)
 //! and ignores `z`; lines starting with `#` and blank lines are skipped.
 
 use super::{format_seconds, parse_field, parse_seconds, ExportError};
@@ -51,7 +51,14 @@ pub fn read_tum<R: BufRead>(r: R) -> Result<Vec<StampedPose>, ExportError> {
         })?;
         let v: Vec<f64> =
             f[1..].iter().map(|s| parse_field(s, "value", n)).collect::<Result<_, _>>()?;
-        let (qx, qy, qz, qw) = (v[3], v[4], v[5], v[6]);
+        let norm = v[3..7].iter().map(|q| q * q).sum::<f64>().sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return Err(ExportError::Parse {
+                line: n,
+                message: "quaternion has zero or non-finite norm".into(),
+            });
+        }
+        let (qx, qy, qz, qw) = (v[3] / norm, v[4] / norm, v[5] / norm, v[6] / norm);
         let yaw = (2.0 * (qw * qz + qx * qy)).atan2(1.0 - 2.0 * (qy * qy + qz * qz));
         out.push(StampedPose::new(t_ns, Pose2::new(v[0], v[1], yaw)));
     }

@@ -84,6 +84,28 @@ pub struct CommVolume {
     pub commvol_opv2v_equiv_all_links_log2: Option<f64>,
 }
 
+impl CommVolume {
+    /// Tidy-table columns named as the fields; log2 columns are `None` for 0 bytes.
+    pub fn named_values(&self) -> Vec<(&'static str, Option<f64>)> {
+        vec![
+            ("comm_ego_bytes_per_frame", Some(self.comm_ego_bytes_per_frame)),
+            ("comm_all_links_bytes_per_frame", Some(self.comm_all_links_bytes_per_frame)),
+            (
+                "comm_opv2v_equiv_ego_bytes_per_frame",
+                Some(self.comm_opv2v_equiv_ego_bytes_per_frame),
+            ),
+            (
+                "comm_opv2v_equiv_all_links_bytes_per_frame",
+                Some(self.comm_opv2v_equiv_all_links_bytes_per_frame),
+            ),
+            ("commvol_ego_log2", self.commvol_ego_log2),
+            ("commvol_all_links_log2", self.commvol_all_links_log2),
+            ("commvol_opv2v_equiv_log2", self.commvol_opv2v_equiv_log2),
+            ("commvol_opv2v_equiv_all_links_log2", self.commvol_opv2v_equiv_all_links_log2),
+        ]
+    }
+}
+
 /// log2 of a byte count; `None` for 0 (or a negative / non-finite input).
 pub fn log2_bytes(bytes: f64) -> Option<f64> {
     (bytes.is_finite() && bytes > 0.0).then(|| bytes.log2())

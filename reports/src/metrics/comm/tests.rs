@@ -33,6 +33,9 @@ fn ego_and_all_links_are_separate() {
     assert_eq!(v.commvol_all_links_log2, Some(11.0));
     assert_eq!(v.comm_opv2v_equiv_ego_bytes_per_frame, 1024.0); // 2 cells x 1024 B / 2 frames
     assert_eq!(v.commvol_opv2v_equiv_all_links_log2, Some(12.0)); // 8 x 1024 / 2
+    let named = v.named_values();
+    assert_eq!(named[4], ("commvol_ego_log2", Some(9.0)));
+    assert_eq!(named.len(), 8);
     let f0 = frame_bytes(&frames[0], 0);
     assert_eq!((f0.ego_bytes, f0.all_links_bytes), (1024, 4096));
 }

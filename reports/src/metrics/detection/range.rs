@@ -43,6 +43,20 @@ impl DetectionReport {
     pub fn ap_at(&self, iou_threshold: f64) -> Option<f64> {
         self.overall.iter().find(|r| r.iou_threshold == iou_threshold).and_then(|r| r.ap)
     }
+
+    /// Tidy-table columns: `ap_50` for AP@0.5 overall, `ap_50_r30_50m` for the 30-50 m bucket
+    /// (threshold in hundredths, bucket bounds in whole metres); `None` where AP is undefined.
+    pub fn named_values(&self) -> Vec<(String, Option<f64>)> {
+        let name = |t: f64| format!("ap_{:02}", (t * 100.0).round() as i64);
+        let mut out: Vec<(String, Option<f64>)> =
+            self.overall.iter().map(|r| (name(r.iou_threshold), r.ap)).collect();
+        for b in &self.by_range {
+            for r in &b.results {
+                out.push((format!("{}_r{}_{}m", name(r.iou_threshold), b.min_m, b.max_m), r.ap));
+            }
+        }
+        out
+    }
 }
 
 /// Keeps the detections and ground truth whose centre lies at a distance in `[min_m, max_m)`

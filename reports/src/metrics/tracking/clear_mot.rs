@@ -52,6 +52,26 @@ pub struct ClearMotResult {
     pub matches: Vec<MatchRecord>,
 }
 
+impl ClearMotResult {
+    /// Tidy-table columns: `mota`, `motp_m`, then the counts.
+    pub fn named_values(&self) -> Vec<(&'static str, Option<f64>)> {
+        let c = |v: usize| Some(v as f64);
+        vec![
+            ("mota", self.mota),
+            ("motp_m", self.motp_m),
+            ("num_gt", c(self.num_gt)),
+            ("num_matches", c(self.num_matches)),
+            ("num_false_positives", c(self.num_false_positives)),
+            ("num_misses", c(self.num_misses)),
+            ("num_switches", c(self.num_switches)),
+            ("num_fragmentations", c(self.num_fragmentations)),
+            ("mostly_tracked", c(self.mostly_tracked)),
+            ("partially_tracked", c(self.partially_tracked)),
+            ("mostly_lost", c(self.mostly_lost)),
+        ]
+    }
+}
+
 /// CLEAR-MOT over frames given in temporal order.
 pub fn clear_mot(
     frames: &[TrackFrame],

@@ -108,6 +108,7 @@ fn id_switch_counts_once() {
     let r = run(&frames);
     assert_eq!(r.num_switches, 1);
     assert!(close(r.mota, 1.0 - 1.0 / 4.0), "mota {:?}", r.mota);
+    assert_eq!(r.named_values()[6], ("num_switches", Some(1.0)));
 }
 
 #[test]
