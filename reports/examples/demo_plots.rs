@@ -64,5 +64,20 @@ fn main() -> Result<(), PlotError> {
         view: None,
     };
     plot_bev_snapshot(&scene, &dir.join("bev"))?;
+    let csv = dir.join("results.csv");
+    let mut text = String::from("policy,seed,commvol_ego_log2,ap_50\n");
+    for (x, y, p) in rows.iter().map(|(p, x, y)| (x, y, p)) {
+        text.push_str(&format!("{p},0,{x},{y}\n"));
+    }
+    text.push_str("none,0,,0.4\nfull,1,23.04,n/a\n");
+    std::fs::write(&csv, text)?;
+    let s = plot_from_csv_summary(
+        &csv,
+        "commvol_ego_log2",
+        "ap_50",
+        Some("policy"),
+        &dir.join("from_csv"),
+    )?;
+    println!("from_csv: {} rows used, {} skipped", s.rows_used, s.rows_skipped);
     Ok(())
 }

@@ -71,7 +71,7 @@ pub fn read_g2o<R: BufRead>(r: R) -> Result<(G2oGraph, usize), ExportError> {
         let line = line?;
         let n = i as u64 + 1;
         let f: Vec<&str> = line.split_whitespace().collect();
-        let expect = |k: usize| {
+        let need_fields = |k: usize| {
             if f.len() == k {
                 Ok(())
             } else {
@@ -86,14 +86,14 @@ pub fn read_g2o<R: BufRead>(r: R) -> Result<(G2oGraph, usize), ExportError> {
             None => {}
             Some(tag) if tag.starts_with('#') => {}
             Some("VERTEX_SE2") => {
-                expect(5)?;
+                need_fields(5)?;
                 graph.vertices.push(G2oVertex {
                     id: parse_field(f[1], "id", n)?,
                     pose: Pose2::new(num(2)?, num(3)?, num(4)?),
                 });
             }
             Some("EDGE_SE2") => {
-                expect(12)?;
+                need_fields(12)?;
                 let mut information = [[0.0; 3]; 3];
                 for (k, &(r, c)) in UPPER.iter().enumerate() {
                     information[r][c] = num(6 + k)?;

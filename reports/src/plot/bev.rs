@@ -15,7 +15,8 @@ pub struct BevVehicle {
     pub is_ego: bool,
 }
 
-/// Everything of one BEV snapshot, in one frame (world or ego) [m].
+/// Everything of one BEV snapshot, in one frame (world or ego) [m]. Every point becomes one
+/// SVG element: subsample large clouds (a full 65 000-point sweep gives a ~6 MB SVG).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct BevScene {
     pub title: String,

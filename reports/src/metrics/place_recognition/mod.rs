@@ -20,6 +20,10 @@
 //! distinct distance threshold (pairs with `distance <= threshold` are predicted positive),
 //! plus the start point (recall 0, precision 1); area by the trapezoidal rule over recall.
 //! Only the pairs of queries that have a positive enter the curve, matching the recall metric.
+//!
+//! Differences from the reference: the paper calls its score the "area under the cumulative
+//! curve" without giving the curve; we compute the PR-AUC over all pairs as stated above
+//! (conventions.md). Local-feature matches are judged in metres in the BEV plane, not pixels.
 
 mod features;
 mod retrieval;

@@ -13,6 +13,11 @@
 //! Umeyama / Horn without scale (evo `--align`, restricted to the plane). RPE uses relative
 //! poses `E = (G_i^-1 G_j)^-1 (P_i^-1 P_j)` with `j = i + delta` over the associated pairs (evo
 //! `--delta <delta> --delta_unit f`); translation error `|t(E)|`, rotation error `|yaw(E)|`.
+//!
+//! Differences from the reference: evo works in SE(3) and reports RPE rotation in degrees by
+//! default; ours is planar and in radians. Association follows evo's nearest stamp within a
+//! tolerance (10 ms default, as evo's `t_max_diff`) and additionally never pairs one GT pose
+//! with two estimates.
 
 mod align;
 mod associate;
