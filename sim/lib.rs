@@ -3,6 +3,7 @@
 
 pub mod cli;
 pub mod kernel;
+pub mod output;
 pub mod protocol;
 pub mod provenance;
 pub mod record;

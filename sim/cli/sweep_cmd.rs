@@ -2,16 +2,112 @@
 
 use super::args::{PlotArgs, SweepArgs};
 use super::CliError;
-use std::path::PathBuf;
+use crate::output::{OutputConfig, PlotSpec};
+use crate::run::{run as run_scenario, RunOptions};
+use crate::scenario::parse_scenario_with_overrides;
+use crate::sweep::{self, ExecOptions, Metrics, RunSpec, Runner};
+use std::path::{Path, PathBuf};
 
-pub fn sweep(_a: SweepArgs) -> Result<(), CliError> {
-    Err(CliError::failed("sweep: not wired yet"))
+/// Runs one sweep point: the scenario with the run's overrides, at the run's seed.
+struct ScenarioRunner {
+    source: String,
+    file_name: String,
 }
 
-pub fn merge(_dirs: &[PathBuf], _out: &PathBuf) -> Result<(), CliError> {
-    Err(CliError::failed("merge: not wired yet"))
+impl Runner for ScenarioRunner {
+    fn run(&self, spec: &RunSpec, run_dir: &Path) -> Result<Metrics, String> {
+        let scn = parse_scenario_with_overrides(&self.source, &self.file_name, &spec.overrides)
+            .map_err(|e| e.to_string())?;
+        let opts = RunOptions {
+            seed: Some(spec.seed),
+            out_dir: Some(run_dir.to_path_buf()),
+            ..RunOptions::default()
+        };
+        let outcome = run_scenario(&scn, &opts).map_err(|e| e.to_string())?;
+        Ok(outcome.metrics)
+    }
 }
 
-pub fn plot(_a: PlotArgs) -> Result<(), CliError> {
-    Err(CliError::failed("plot: not wired yet"))
+fn read_source(path: &Path) -> Result<String, CliError> {
+    std::fs::read_to_string(path).map_err(|e| CliError::input(format!("{}: {e}", path.display())))
+}
+
+pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
+    let file_name = a.scenario.display().to_string();
+    let source = read_source(&a.scenario)?;
+    let scn = parse_scenario_with_overrides(&source, &file_name, &[])
+        .map_err(|e| CliError::input(e.to_string()))?;
+    let output = OutputConfig::from_table(&scn.output)
+        .map_err(|e| CliError::input(format!("{file_name}: {e}")))?;
+    let raw: toml::Table = toml::from_str(&source).map_err(|e| CliError::input(format!("{file_name}: {e}")))?;
+    let mut spec = sweep::parse_sweep(&scn.sweep, &file_name, &source)
+        .map_err(|e| CliError::input(e.to_string()))?;
+    if !spec.seeds_given {
+        spec.seeds = vec![scn.scenario.seed];
+    }
+    let plan = spec
+        .plan(&scn.scenario.name, &sweep::scenario_hash(&raw))
+        .map_err(|e| CliError::input(e.to_string()))?;
+    let shard = a.shard.as_deref().map(sweep::parse_shard).transpose().map_err(|e| CliError::input(e.to_string()))?;
+    let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&scn.scenario.name));
+    let opts = ExecOptions { jobs: a.jobs.unwrap_or(0), shard, progress: !a.quiet, ..ExecOptions::default() };
+    let runner = ScenarioRunner { source, file_name };
+    let summary = sweep::execute(&plan, &runner, &out, &opts).map_err(|e| CliError::failed(e.to_string()))?;
+    println!(
+        "{}: {} runs selected, {} skipped (already done), {} executed, {} ok, {} failed",
+        scn.scenario.name,
+        summary.selected,
+        summary.skipped,
+        summary.executed,
+        summary.ok,
+        summary.failures.len()
+    );
+    for f in &summary.failures {
+        eprintln!("run {} ({}, seed {}) failed: {}", f.index, f.run_id, f.seed, f.error);
+    }
+    if let Some(csv) = &summary.results_csv {
+        println!("results: {}", csv.display());
+        if shard.is_none() {
+            draw_plots(csv, &output.plots, &out)?;
+        }
+    }
+    if summary.failures.is_empty() {
+        Ok(())
+    } else {
+        Err(CliError::failed(format!("{} runs failed (recorded in results.csv)", summary.failures.len())))
+    }
+}
+
+fn draw_plots(csv: &Path, plots: &[PlotSpec], out: &Path) -> Result<(), CliError> {
+    for p in plots {
+        let stem = out.join(p.file_stem());
+        match slammot_reports::plot::plot_from_csv(csv, &p.x, &p.y, p.by.as_deref(), &stem) {
+            Ok(files) => {
+                for f in files {
+                    println!("plot: {}", f.display());
+                }
+            }
+            Err(e) => eprintln!("plot {} vs {} skipped: {e}", p.y, p.x),
+        }
+    }
+    Ok(())
+}
+
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), CliError> {
+    let s = sweep::merge(dirs, out).map_err(|e| CliError::failed(e.to_string()))?;
+    println!("merged {} shard folders into {}: {s:?}", dirs.len(), out.display());
+    Ok(())
+}
+
+pub fn plot(a: PlotArgs) -> Result<(), CliError> {
+    let stem = a.out.clone().unwrap_or_else(|| {
+        let dir = a.csv.parent().map(Path::to_path_buf).unwrap_or_default();
+        dir.join(PlotSpec { x: a.x.clone(), y: a.y.clone(), by: a.by.clone() }.file_stem())
+    });
+    let files = slammot_reports::plot::plot_from_csv(&a.csv, &a.x, &a.y, a.by.as_deref(), &stem)
+        .map_err(|e| CliError::input(format!("{}: {e}", a.csv.display())))?;
+    for f in files {
+        println!("plot: {}", f.display());
+    }
+    Ok(())
 }

@@ -3,7 +3,7 @@
 use super::cav::CavState;
 use super::events::Event;
 use super::messages::MessagesConfig;
-use super::metrics::Metrics;
+use crate::sweep::Metrics;
 use super::outputs::{Outputs, SensorLog};
 use super::radio::RadioGeometry;
 use super::section::SectionError;

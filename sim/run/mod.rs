@@ -20,7 +20,6 @@
 mod cav;
 mod driver;
 pub mod messages;
-mod metrics;
 mod outputs;
 mod radio;
 pub mod section;
@@ -30,4 +29,3 @@ mod events;
 pub use driver::{run, RunError, RunOptions, RunOutcome};
 pub use events::Event;
 pub use messages::MessagesConfig;
-pub use metrics::Metrics;

@@ -1,7 +1,7 @@
 //! What a run accumulates for its output folder, and the writing of it.
 
 use super::driver::{RunError, Sim};
-use super::metrics::{fmt_fixed, Metrics};
+use crate::sweep::Metrics;
 use crate::kernel::SimTime;
 use crate::protocol::MessageKind;
 use crate::record::Recorder;
@@ -134,28 +134,28 @@ fn write_file(dir: &Path, name: &str, content: &[u8]) -> Result<(), RunError> {
 impl Sim<'_> {
     /// The run's metrics (what a sweep row holds).
     pub fn metrics(&self) -> Metrics {
-        let mut m = Metrics::default();
+        let mut m = Metrics::new();
         let st = self.medium.stats();
-        st.add_metrics(&mut |k: &str, v: f64| m.set(format!("channel_{k}"), v));
+        st.add_metrics(&mut |k: &str, v: f64| m.insert(format!("channel_{k}"), v));
         for kind in MessageKind::ALL {
             let (n_off, b_off) = self.outputs.offered.get(kind.name()).copied().unwrap_or_default();
             if n_off == 0 {
                 continue;
             }
             let (n_del, b_del) = self.outputs.delivered.get(kind.name()).copied().unwrap_or_default();
-            m.set(format!("{}_messages_offered", kind.name()), n_off as f64);
-            m.set(format!("{}_bytes_offered", kind.name()), b_off as f64);
-            m.set(format!("{}_messages_received", kind.name()), n_del as f64);
-            m.set(format!("{}_bytes_received", kind.name()), b_del as f64);
+            m.insert(format!("{}_messages_offered", kind.name()), n_off as i64);
+            m.insert(format!("{}_bytes_offered", kind.name()), b_off as i64);
+            m.insert(format!("{}_messages_received", kind.name()), n_del as i64);
+            m.insert(format!("{}_bytes_received", kind.name()), b_del as i64);
         }
         for (reason, n) in &self.outputs.rejected {
-            m.set(format!("rejected_{reason}"), *n as f64);
+            m.insert(format!("rejected_{reason}"), *n as i64);
         }
         let sweeps = self.sensor_log.lidar_sweeps.max(1) as f64;
-        m.set("lidar_points_per_sweep", self.sensor_log.lidar_points as f64 / sweeps);
+        m.insert("lidar_points_per_sweep", self.sensor_log.lidar_points as f64 / sweeps);
         let (se, n): (f64, u64) = (self.sensor_log.gnss_sq_err_m2.iter().sum(), self.sensor_log.gnss_count.iter().sum());
         if n > 0 {
-            m.set("gnss_rmse_m", (se / n as f64).sqrt());
+            m.insert("gnss_rmse_m", (se / n as f64).sqrt());
         }
         m
     }
@@ -182,8 +182,8 @@ impl Sim<'_> {
             sensors.push_str(&format!(
                 "{i},{},{g},{},{o},{}\n",
                 c.name,
-                fmt_fixed(if g > 0 { (ge / g as f64).sqrt() } else { f64::NAN }),
-                fmt_fixed(if o > 0 { oe / o as f64 } else { f64::NAN })
+                fixed6(if g > 0 { (ge / g as f64).sqrt() } else { f64::NAN }),
+                fixed6(if o > 0 { oe / o as f64 } else { f64::NAN })
             ));
         }
         write_file(dir, "sensors.csv", sensors.as_bytes())?;
@@ -195,9 +195,26 @@ impl Sim<'_> {
         st.write_overall_csv(&mut overall)
             .map_err(|err| RunError::Io { path: dir.join("channel_overall.csv"), err })?;
         write_file(dir, "channel_overall.csv", &overall)?;
-        write_file(dir, "metrics.csv", metrics.to_csv().as_bytes())?;
+        write_file(dir, "metrics.csv", metrics_csv(metrics).as_bytes())?;
         let mut digest = Vec::new();
         let _ = writeln!(digest, "events,{}\nsha256,{}", self.log.count(), self.log.digest_hex());
         write_file(dir, "events.csv", &digest)
     }
+}
+
+/// Six decimals; `nan` for undefined values.
+fn fixed6(v: f64) -> String {
+    if v.is_nan() {
+        "nan".to_string()
+    } else {
+        format!("{v:.6}")
+    }
+}
+
+fn metrics_csv(m: &Metrics) -> String {
+    let mut s = String::from("metric,value\n");
+    for (k, v) in m.iter() {
+        s.push_str(&format!("{k},{}\n", v.to_cell()));
+    }
+    s
 }

@@ -1,0 +1,45 @@
+//! `[output]`: what a run or sweep writes besides its fixed files.
+
+use crate::run::section::{from_section, SectionError};
+use serde::{Deserialize, Serialize};
+
+/// One plot drawn from `results.csv` after a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlotSpec {
+    /// Column on the x axis (e.g. `commvol_ego_log2`).
+    pub x: String,
+    /// Column on the y axis (e.g. `ap_50`).
+    pub y: String,
+    /// Column whose values give one line each (e.g. `policy`).
+    #[serde(default)]
+    pub by: Option<String>,
+}
+
+impl PlotSpec {
+    pub fn file_stem(&self) -> String {
+        match &self.by {
+            Some(b) => format!("{}_vs_{}_by_{}", self.y, self.x, b),
+            None => format!("{}_vs_{}", self.y, self.x),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct OutputConfig {
+    /// Plots drawn after a sweep from its results.csv.
+    pub plots: Vec<PlotSpec>,
+}
+
+impl OutputConfig {
+    pub fn from_table(t: &toml::Table) -> Result<Self, SectionError> {
+        let c: OutputConfig = from_section(t, "output")?;
+        for (i, p) in c.plots.iter().enumerate() {
+            if p.x.is_empty() || p.y.is_empty() {
+                return Err(SectionError::new(format!("output.plots[{i}]"), "x and y must name columns"));
+            }
+        }
+        Ok(c)
+    }
+}
