@@ -1,0 +1,281 @@
+//! Raw to typed: `[scenario]`, `[traffic]` and `[sensors]`; `[world]` is in `validate_world`.
+
+use super::checks::Checks;
+use super::raw::*;
+use super::raw_sensors::RawSensors;
+use super::types::*;
+use crate::sensors::{GnssParams, LidarParams, OdometryParams, SensorParams};
+use crate::world::lane::LaneGeom;
+
+/// End of one lane and start of the next must be this close to connect [m], [deg].
+pub const CONNECT_TOL_M: f64 = 0.5;
+pub const CONNECT_TOL_DEG: f64 = 5.0;
+
+/// Validates everything; problems go to `c`. The result is only meaningful if `c` is empty.
+pub fn scenario(c: &mut Checks, r: &RawScenario, file_name: &str) -> Scenario {
+    let meta = meta(c, &r.scenario);
+    let world = super::validate_world::world(c, &r.world);
+    let traffic = traffic(c, &r.traffic, &world, meta.duration_s);
+    Scenario {
+        file_name: file_name.to_string(),
+        scenario: meta,
+        world,
+        traffic,
+        sensors: sensors(c, &r.sensors),
+        channel: r.channel.clone(),
+        perception: r.perception.clone(),
+        slam: r.slam.clone(),
+        sweep: r.sweep.clone(),
+        output: r.output.clone(),
+    }
+}
+
+fn meta(c: &mut Checks, m: &RawMeta) -> ScenarioMeta {
+    let name = match &m.name {
+        Some(n) if !n.trim().is_empty() => n.clone(),
+        Some(_) => {
+            c.fail("scenario.name", "must not be empty");
+            String::new()
+        }
+        None => {
+            c.fail("scenario.name", "required: a name string in [scenario]");
+            String::new()
+        }
+    };
+    c.positive("scenario.duration_s", m.duration_s);
+    if m.duration_s > 3600.0 {
+        c.fail("scenario.duration_s", format!("must be <= 3600, got {}", m.duration_s));
+    }
+    ScenarioMeta {
+        name,
+        description: m.description.clone(),
+        duration_s: m.duration_s,
+        seed: m.seed,
+    }
+}
+
+fn traffic(c: &mut Checks, t: &RawTraffic, world: &WorldSpec, duration_s: f64) -> TrafficSpec {
+    if !(1..=1000).contains(&t.step_ms) {
+        c.fail("traffic.step_ms", format!("must be in [1, 1000], got {}", t.step_ms));
+    }
+    let i = &t.idm;
+    c.positive("traffic.idm.accel_mps2", i.accel_mps2);
+    c.positive("traffic.idm.comfort_decel_mps2", i.comfort_decel_mps2);
+    c.positive("traffic.idm.max_decel_mps2", i.max_decel_mps2);
+    if i.max_decel_mps2 < i.comfort_decel_mps2 {
+        c.fail("traffic.idm.max_decel_mps2", "must be >= traffic.idm.comfort_decel_mps2");
+    }
+    c.positive("traffic.idm.min_gap_m", i.min_gap_m);
+    c.non_negative("traffic.idm.time_headway_s", i.time_headway_s);
+    c.positive("traffic.idm.exponent", i.exponent);
+    let j = &t.junction;
+    c.non_negative("traffic.junction.lateral_clearance_m", j.lateral_clearance_m);
+    c.non_negative("traffic.junction.longitudinal_margin_m", j.longitudinal_margin_m);
+    c.positive("traffic.junction.request_horizon_s", j.request_horizon_s);
+    c.non_negative("traffic.junction.yield_gap_s", j.yield_gap_s);
+    let geoms: Vec<LaneGeom> = world.lanes.iter().map(LaneGeom::new).collect();
+    let vehicles: Vec<VehicleSpec> = t
+        .vehicles
+        .iter()
+        .enumerate()
+        .map(|(n, v)| vehicle(c, n, v, world, &geoms, duration_s))
+        .collect();
+    if t.vehicles.is_empty() {
+        c.fail("traffic.vehicles", "at least one vehicle is required ([[traffic.vehicles]])");
+    } else if !vehicles.iter().any(|v| v.is_cav) {
+        c.fail("traffic.vehicles", "at least one vehicle must have is_cav = true");
+    }
+    for (n, v) in vehicles.iter().enumerate() {
+        if vehicles[..n].iter().any(|o| o.name == v.name) {
+            c.fail(format!("traffic.vehicles[{n}].name"), format!("duplicate name '{}'", v.name));
+        }
+    }
+    TrafficSpec {
+        step_ms: t.step_ms,
+        idm: IdmParams {
+            accel_mps2: i.accel_mps2,
+            comfort_decel_mps2: i.comfort_decel_mps2,
+            max_decel_mps2: i.max_decel_mps2,
+            min_gap_m: i.min_gap_m,
+            time_headway_s: i.time_headway_s,
+            exponent: i.exponent,
+        },
+        junction: JunctionParams {
+            lateral_clearance_m: j.lateral_clearance_m,
+            longitudinal_margin_m: j.longitudinal_margin_m,
+            request_horizon_s: j.request_horizon_s,
+            yield_gap_s: j.yield_gap_s,
+        },
+        vehicles,
+    }
+}
+
+fn vehicle(
+    c: &mut Checks,
+    n: usize,
+    v: &RawVehicle,
+    world: &WorldSpec,
+    geoms: &[LaneGeom],
+    duration_s: f64,
+) -> VehicleSpec {
+    let k = format!("traffic.vehicles[{n}]");
+    let [dl, dw, dh] = v.class.default_size_m();
+    let (length_m, width_m, height_m) =
+        (v.length_m.unwrap_or(dl), v.width_m.unwrap_or(dw), v.height_m.unwrap_or(dh));
+    c.positive(&format!("{k}.length_m"), length_m);
+    c.positive(&format!("{k}.width_m"), width_m);
+    c.positive(&format!("{k}.height_m"), height_m);
+    c.unit(&format!("{k}.reflectivity"), v.reflectivity);
+    c.non_negative(&format!("{k}.desired_speed_mps"), v.desired_speed_mps);
+    if v.desired_speed_mps > 70.0 {
+        c.fail(format!("{k}.desired_speed_mps"), format!("must be <= 70, got {}", v.desired_speed_mps));
+    }
+    let initial_speed_mps = v.initial_speed_mps.unwrap_or(v.desired_speed_mps);
+    if v.initial_speed_mps.is_some() {
+        c.non_negative(&format!("{k}.initial_speed_mps"), initial_speed_mps);
+    }
+    c.closed(&format!("{k}.start_time_s"), v.start_time_s, 0.0, duration_s.max(0.0));
+    c.non_negative(&format!("{k}.offset_m"), v.offset_m);
+    let route_lanes = route(c, &k, &v.route, world, geoms);
+    if route_lanes.len() == v.route.len() && !route_lanes.is_empty() {
+        let total: f64 = route_lanes.iter().map(|&l| geoms[l].length_m()).sum();
+        if v.offset_m.is_finite() && v.offset_m >= total {
+            c.fail(
+                format!("{k}.offset_m"),
+                format!("must be < the route length {total:.2} m, got {}", v.offset_m),
+            );
+        }
+    }
+    VehicleSpec {
+        name: v.name.clone().unwrap_or_else(|| format!("vehicle{n}")),
+        class: v.class,
+        route: v.route.clone(),
+        route_lanes,
+        offset_m: v.offset_m,
+        desired_speed_mps: v.desired_speed_mps,
+        initial_speed_mps,
+        is_cav: v.is_cav,
+        start_time_s: v.start_time_s,
+        length_m,
+        width_m,
+        height_m,
+        reflectivity: v.reflectivity,
+    }
+}
+
+fn route(
+    c: &mut Checks,
+    k: &str,
+    ids: &[String],
+    world: &WorldSpec,
+    geoms: &[LaneGeom],
+) -> Vec<usize> {
+    if ids.is_empty() {
+        c.fail(format!("{k}.route"), "required: a non-empty list of lane ids");
+        return Vec::new();
+    }
+    let known: Vec<&str> = world.lanes.iter().map(|l| l.id.as_str()).collect();
+    let mut lanes = Vec::new();
+    for (i, id) in ids.iter().enumerate() {
+        match known.iter().position(|k| k == id) {
+            Some(l) if lanes.contains(&l) => {
+                c.fail(format!("{k}.route[{i}]"), format!("lane '{id}' appears twice in the route"))
+            }
+            Some(l) => lanes.push(l),
+            None => c.fail(
+                format!("{k}.route[{i}]"),
+                format!("unknown lane id '{id}'; valid: {}", known.join(", ")),
+            ),
+        }
+    }
+    if lanes.len() != ids.len() {
+        return lanes;
+    }
+    for i in 1..lanes.len() {
+        let (a, b) = (&geoms[lanes[i - 1]], &geoms[lanes[i]]);
+        if !a.connects_to(b, CONNECT_TOL_M, CONNECT_TOL_DEG) {
+            let (e, s) = (a.end_pose(), b.start_pose());
+            c.fail(
+                format!("{k}.route[{i}]"),
+                format!(
+                    "lane '{}' does not connect to '{}': end ({:.2}, {:.2}, {:.1} deg) vs start \
+                     ({:.2}, {:.2}, {:.1} deg); must be within {CONNECT_TOL_M} m and \
+                     {CONNECT_TOL_DEG} deg",
+                    a.id,
+                    b.id,
+                    e.x_m,
+                    e.y_m,
+                    e.yaw_rad.to_degrees(),
+                    s.x_m,
+                    s.y_m,
+                    s.yaw_rad.to_degrees()
+                ),
+            );
+        }
+    }
+    lanes
+}
+
+fn sensors(c: &mut Checks, s: &RawSensors) -> SensorParams {
+    let l = &s.lidar;
+    if !(1..=1024).contains(&l.channels) {
+        c.fail("sensors.lidar.channels", format!("must be in [1, 1024], got {}", l.channels));
+    }
+    c.closed("sensors.lidar.fov_upper_deg", l.fov_upper_deg, -90.0, 90.0);
+    c.closed("sensors.lidar.fov_lower_deg", l.fov_lower_deg, -90.0, 90.0);
+    if l.fov_lower_deg >= l.fov_upper_deg {
+        c.fail("sensors.lidar.fov_lower_deg", "must be < sensors.lidar.fov_upper_deg");
+    }
+    c.positive("sensors.lidar.range_m", l.range_m);
+    c.positive("sensors.lidar.rotation_hz", l.rotation_hz);
+    c.positive("sensors.lidar.frame_rate_hz", l.frame_rate_hz);
+    let ratio = l.rotation_hz / l.frame_rate_hz;
+    if l.frame_rate_hz > 0.0 && l.rotation_hz > 0.0 && (ratio < 0.999 || (ratio - ratio.round()).abs() > 1e-6) {
+        c.fail(
+            "sensors.lidar.frame_rate_hz",
+            format!("must divide sensors.lidar.rotation_hz = {} evenly", l.rotation_hz),
+        );
+    }
+    c.positive("sensors.lidar.points_per_second", l.points_per_second);
+    c.non_negative("sensors.lidar.range_noise_m", l.range_noise_m);
+    c.half_open("sensors.lidar.dropout", l.dropout, 0.0, 1.0);
+    c.positive("sensors.lidar.mount_height_m", l.mount_height_m);
+    let g = &s.gnss;
+    c.positive("sensors.gnss.rate_hz", g.rate_hz);
+    c.non_negative("sensors.gnss.sigma_m", g.sigma_m);
+    if g.degraded_factor.is_finite() && g.degraded_factor < 1.0 {
+        c.fail("sensors.gnss.degraded_factor", format!("must be >= 1, got {}", g.degraded_factor));
+    }
+    c.non_negative("sensors.gnss.degraded_within_m", g.degraded_within_m);
+    let o = &s.odometry;
+    c.positive("sensors.odometry.rate_hz", o.rate_hz);
+    c.non_negative("sensors.odometry.speed_noise_frac", o.speed_noise_frac);
+    c.non_negative("sensors.odometry.yaw_rate_noise_rps", o.yaw_rate_noise_rps);
+    c.non_negative("sensors.odometry.yaw_rate_bias_sigma_rps", o.yaw_rate_bias_sigma_rps);
+    SensorParams {
+        lidar: LidarParams {
+            channels: l.channels.clamp(0, i64::from(u32::MAX)) as u32,
+            fov_upper_deg: l.fov_upper_deg,
+            fov_lower_deg: l.fov_lower_deg,
+            range_m: l.range_m,
+            rotation_hz: l.rotation_hz,
+            frame_rate_hz: l.frame_rate_hz,
+            points_per_second: l.points_per_second,
+            range_noise_m: l.range_noise_m,
+            dropout: l.dropout,
+            mount_height_m: l.mount_height_m,
+        },
+        gnss: GnssParams {
+            rate_hz: g.rate_hz,
+            sigma_m: g.sigma_m,
+            degraded_factor: g.degraded_factor,
+            degraded_within_m: g.degraded_within_m,
+        },
+        odometry: OdometryParams {
+            rate_hz: o.rate_hz,
+            speed_noise_frac: o.speed_noise_frac,
+            yaw_rate_noise_rps: o.yaw_rate_noise_rps,
+            yaw_rate_bias_sigma_rps: o.yaw_rate_bias_sigma_rps,
+        },
+    }
+}
