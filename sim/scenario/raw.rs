@@ -201,6 +201,7 @@ pub struct RawIdm {
     pub min_gap_m: f64,
     pub time_headway_s: f64,
     pub exponent: f64,
+    pub max_lateral_accel_mps2: f64,
 }
 
 impl Default for RawIdm {
@@ -212,6 +213,7 @@ impl Default for RawIdm {
             min_gap_m: 2.0,
             time_headway_s: 1.2,
             exponent: 4.0,
+            max_lateral_accel_mps2: 3.0,
         }
     }
 }

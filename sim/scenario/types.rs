@@ -132,6 +132,8 @@ pub struct IdmParams {
     pub time_headway_s: f64,
     /// Acceleration exponent delta.
     pub exponent: f64,
+    /// Curves are taken no faster than sqrt(max_lateral_accel / curvature) [m/s^2].
+    pub max_lateral_accel_mps2: f64,
 }
 
 /// Right-of-way rule at conflict zones (see `crate::world`).

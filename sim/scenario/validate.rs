@@ -68,6 +68,7 @@ fn traffic(c: &mut Checks, t: &RawTraffic, world: &WorldSpec, duration_s: f64) -
     c.positive("traffic.idm.min_gap_m", i.min_gap_m);
     c.non_negative("traffic.idm.time_headway_s", i.time_headway_s);
     c.positive("traffic.idm.exponent", i.exponent);
+    c.positive("traffic.idm.max_lateral_accel_mps2", i.max_lateral_accel_mps2);
     let j = &t.junction;
     c.non_negative("traffic.junction.lateral_clearance_m", j.lateral_clearance_m);
     c.non_negative("traffic.junction.longitudinal_margin_m", j.longitudinal_margin_m);
@@ -99,6 +100,7 @@ fn traffic(c: &mut Checks, t: &RawTraffic, world: &WorldSpec, duration_s: f64) -
             min_gap_m: i.min_gap_m,
             time_headway_s: i.time_headway_s,
             exponent: i.exponent,
+            max_lateral_accel_mps2: i.max_lateral_accel_mps2,
         },
         junction: JunctionParams {
             lateral_clearance_m: j.lateral_clearance_m,
@@ -119,6 +121,9 @@ fn vehicle(
     duration_s: f64,
 ) -> VehicleSpec {
     let k = format!("traffic.vehicles[{n}]");
+    if v.name.as_ref().is_some_and(|s| s.is_empty() || s.contains([',', '"', '\n'])) {
+        c.fail(format!("{k}.name"), "must be non-empty without commas, quotes or newlines");
+    }
     let [dl, dw, dh] = v.class.default_size_m();
     let (length_m, width_m, height_m) =
         (v.length_m.unwrap_or(dl), v.width_m.unwrap_or(dw), v.height_m.unwrap_or(dh));

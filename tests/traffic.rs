@@ -1,0 +1,191 @@
+//! Traffic of the world: no overlapping vehicles, routes completed, yielding at junctions,
+//! determinism.
+
+use slammot::kernel::SimTime;
+use slammot::scenario::{load_scenario, parse_scenario, parse_scenario_with_overrides, Scenario};
+use slammot::world::World;
+use slammot_algos::bev_iou;
+use std::path::Path;
+
+const BUNDLED: [&str; 3] =
+    ["scenarios/t_junction.toml", "scenarios/curved_road.toml", "scenarios/intersection.toml"];
+
+fn bundled(path: &str, seed: u64, duration_s: Option<f64>) -> Scenario {
+    let src = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
+        .unwrap_or_else(|e| panic!("{path}: {e}"));
+    let mut ov = vec![("scenario.seed".to_string(), toml::Value::Integer(seed as i64))];
+    if let Some(d) = duration_s {
+        ov.push(("scenario.duration_s".to_string(), toml::Value::Float(d)));
+    }
+    parse_scenario_with_overrides(&src, path, &ov).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Largest pairwise BEV IoU over all steps, with where it happened.
+fn worst_overlap(w: &World) -> (f64, f64, usize, usize) {
+    let mut worst = (0.0, 0.0, 0, 0);
+    let step = w.step().as_nanos();
+    let mut t = 0;
+    while t <= w.duration().as_nanos() {
+        let boxes = w.boxes_at(SimTime(t));
+        for (i, a) in boxes.iter().enumerate() {
+            for b in &boxes[i + 1..] {
+                let iou = bev_iou(&a.box3.bev, &b.box3.bev);
+                if iou > worst.0 {
+                    worst = (iou, t as f64 * 1e-9, a.vehicle_id as usize, b.vehicle_id as usize);
+                }
+            }
+        }
+        t += step;
+    }
+    worst
+}
+
+#[test]
+fn bundled_scenarios_never_overlap() {
+    for path in BUNDLED {
+        for seed in [1, 2, 3] {
+            let w = World::new(&bundled(path, seed, None)).unwrap_or_else(|e| panic!("{e}"));
+            let (iou, t, a, b) = worst_overlap(&w);
+            let names = (&w.vehicles()[a].name, &w.vehicles()[b].name);
+            assert!(iou == 0.0, "{path} seed {seed}: {names:?} overlap, IoU {iou:.4} at {t:.2} s");
+        }
+    }
+}
+
+#[test]
+fn bundled_routes_are_completed() {
+    for path in BUNDLED {
+        // Long enough for every vehicle to drive its route: a gridlock would show here.
+        let w = World::new(&bundled(path, 1, Some(120.0))).unwrap_or_else(|e| panic!("{e}"));
+        for v in w.vehicles() {
+            assert!(w.route_completed(v.id), "{path} seed 1: '{}' did not finish its route", v.name);
+        }
+        let (iou, t, a, b) = worst_overlap(&w);
+        assert!(iou == 0.0, "{path} seed 1, 120 s: vehicles {a} and {b} overlap at {t:.2} s");
+    }
+}
+
+#[test]
+fn bundled_cavs_stay_within_comm_range_most_of_the_time() {
+    for path in BUNDLED {
+        let w = World::new(&bundled(path, 1, None)).unwrap_or_else(|e| panic!("{e}"));
+        let cavs = w.cav_ids();
+        assert!((3..=5).contains(&cavs.len()), "{path}: {} CAVs", cavs.len());
+        let others = w.vehicles().len() - cavs.len();
+        assert!((10..=30).contains(&others), "{path}: {others} other vehicles");
+        let (mut near, mut total) = (0, 0);
+        for k in 0..=20 {
+            let t = SimTime::from_secs_f64(k as f64);
+            for (n, &a) in cavs.iter().enumerate() {
+                for &b in &cavs[n + 1..] {
+                    if let (Some(p), Some(q)) = (w.state(a, t), w.state(b, t)) {
+                        total += 1;
+                        let d = (p.pose.x_m - q.pose.x_m).hypot(p.pose.y_m - q.pose.y_m);
+                        near += usize::from(d <= 70.0);
+                    }
+                }
+            }
+        }
+        let frac = near as f64 / total.max(1) as f64;
+        assert!(frac >= 0.6, "{path}: CAV pairs within 70 m only {:.0}% of samples", frac * 100.0);
+    }
+}
+
+/// A main road with priority and a crossing side road; a side-road car meets a main-road car
+/// arriving at the crossing at the same time.
+const YIELD: &str = r#"
+[scenario]
+name = "yield"
+duration_s = 20.0
+
+[[world.lanes]]
+id = "main"
+start = [-60, 0]
+priority = 1
+segments = [{ straight_m = 120 }]
+
+[[world.lanes]]
+id = "side"
+start = [0, -40]
+heading_deg = 90
+segments = [{ straight_m = 80 }]
+
+[[traffic.vehicles]]
+name = "main_car"
+route = ["main"]
+offset_m = 15
+desired_speed_mps = 10
+is_cav = true
+
+[[traffic.vehicles]]
+name = "side_car"
+route = ["side"]
+offset_m = 12
+desired_speed_mps = 10
+
+[[traffic.vehicles]]
+name = "side_follower"
+route = ["side"]
+offset_m = 0
+desired_speed_mps = 10
+start_time_s = 1.0
+
+[[traffic.vehicles]]
+name = "main_car2"
+route = ["main"]
+offset_m = 0
+desired_speed_mps = 10
+"#;
+
+#[test]
+fn side_road_vehicles_stop_and_queue_for_priority_traffic() {
+    let w = World::new(&parse_scenario(YIELD, "yield.toml").expect("valid")).expect("world");
+    let times: Vec<SimTime> = (0..=2000).map(|k| SimTime(k * 10_000_000)).collect();
+    // The side car is about 25 m from the crossing at 10 m/s, the first main car 45 m, a
+    // second one 15 m behind it: without the rule the side car would cut in. It must come to
+    // a stop before the crossing and wait for both.
+    let side_min_speed = times
+        .iter()
+        .filter_map(|&t| w.state(1, t))
+        .filter(|s| s.pose.y_m < -3.0)
+        .map(|s| s.speed_mps)
+        .fold(f64::MAX, f64::min);
+    assert!(side_min_speed < 0.05, "side car never stopped: min speed {side_min_speed}");
+    // The main car crosses first, never slowed below its initial speed by more than 0.5 m/s.
+    let t_main = times.iter().find(|&&t| w.state(0, t).is_some_and(|s| s.pose.x_m > 0.0));
+    let t_side = times.iter().find(|&&t| w.state(1, t).is_some_and(|s| s.pose.y_m > 0.0));
+    assert!(t_main.is_some() && t_side.is_some(), "both must cross: {t_main:?} {t_side:?}");
+    assert!(t_main < t_side, "main car must cross first: {t_main:?} vs {t_side:?}");
+    let main_min = times.iter().filter_map(|&t| w.state(0, t)).map(|s| s.speed_mps);
+    assert!(main_min.fold(f64::MAX, f64::min) > 9.5);
+    // The follower queues behind the waiting side car: it also stops, behind it.
+    let queued = times.iter().any(|&t| match (w.state(1, t), w.state(2, t)) {
+        (Some(a), Some(b)) => a.speed_mps < 0.05 && b.speed_mps < 0.3 && b.pose.y_m < a.pose.y_m,
+        _ => false,
+    });
+    assert!(queued, "follower never queued behind the stopped side car");
+    assert_eq!(worst_overlap(&w).0, 0.0);
+    assert!((0..4).all(|v| w.route_completed(v)));
+    let t_main2 = times.iter().find(|&&t| w.state(3, t).is_some_and(|s| s.pose.x_m > 0.0));
+    assert!(t_main2.is_some() && t_main2 < t_side, "second main car must cross before the side car");
+}
+
+#[test]
+fn same_scenario_gives_identical_states() {
+    let path = "scenarios/intersection.toml";
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let a = World::new(&load_scenario(&root.join(path)).expect("valid")).expect("world");
+    let b = World::new(&load_scenario(&root.join(path)).expect("valid")).expect("world");
+    let mut csv_a = Vec::new();
+    let mut csv_b = Vec::new();
+    let times: Vec<SimTime> = (0..=400).map(|k| SimTime(k * 50_000_000 + 3)).collect();
+    slammot::world::write_ground_truth_csv(&a, &times, &mut csv_a).expect("write");
+    slammot::world::write_ground_truth_csv(&b, &times, &mut csv_b).expect("write");
+    assert!(csv_a.len() > 1000);
+    assert_eq!(csv_a, csv_b);
+    for v in 0..a.vehicles().len() {
+        for &t in &times {
+            assert_eq!(a.state(v, t), b.state(v, t), "vehicle {v} at {t}");
+        }
+    }
+}
