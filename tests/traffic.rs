@@ -58,7 +58,11 @@ fn bundled_routes_are_completed() {
         // Long enough for every vehicle to drive its route: a gridlock would show here.
         let w = World::new(&bundled(path, 1, Some(120.0))).unwrap_or_else(|e| panic!("{e}"));
         for v in w.vehicles() {
-            assert!(w.route_completed(v.id), "{path} seed 1: '{}' did not finish its route", v.name);
+            assert!(
+                w.route_completed(v.id),
+                "{path} seed 1: '{}' did not finish its route",
+                v.name
+            );
         }
         let (iou, t, a, b) = worst_overlap(&w);
         assert!(iou == 0.0, "{path} seed 1, 120 s: vehicles {a} and {b} overlap at {t:.2} s");
@@ -167,7 +171,10 @@ fn side_road_vehicles_stop_and_queue_for_priority_traffic() {
     assert_eq!(worst_overlap(&w).0, 0.0);
     assert!((0..4).all(|v| w.route_completed(v)));
     let t_main2 = times.iter().find(|&&t| w.state(3, t).is_some_and(|s| s.pose.x_m > 0.0));
-    assert!(t_main2.is_some() && t_main2 < t_side, "second main car must cross before the side car");
+    assert!(
+        t_main2.is_some() && t_main2 < t_side,
+        "second main car must cross before the side car"
+    );
 }
 
 #[test]

@@ -21,9 +21,12 @@ pub struct Locator {
 impl Locator {
     pub fn new(doc: &ImDocument<&str>) -> Self {
         let mut entries = Vec::new();
-        walk_table_like(doc.as_table().iter().map(|(k, _)| k.to_string()).collect(), "", &mut |k| {
-            doc.as_table().get_key_value(k).map(|(key, item)| (key.span(), item))
-        }, &mut entries);
+        walk_table_like(
+            doc.as_table().iter().map(|(k, _)| k.to_string()).collect(),
+            "",
+            &mut |k| doc.as_table().get_key_value(k).map(|(key, item)| (key.span(), item)),
+            &mut entries,
+        );
         Self { src: doc.raw().to_string(), entries }
     }
 
@@ -106,8 +109,7 @@ fn join(prefix: &str, key: &str) -> String {
     }
 }
 
-type KeyLookup<'a, 'd> =
-    dyn FnMut(&str) -> Option<(Option<std::ops::Range<usize>>, &'d Item)> + 'a;
+type KeyLookup<'a, 'd> = dyn FnMut(&str) -> Option<(Option<std::ops::Range<usize>>, &'d Item)> + 'a;
 
 fn walk_table_like<'d>(
     keys: Vec<String>,
@@ -128,14 +130,24 @@ fn walk_item(item: &Item, path: &str, out: &mut Vec<Entry>) {
     match item {
         Item::Table(t) => {
             let keys = t.iter().map(|(k, _)| k.to_string()).collect();
-            walk_table_like(keys, path, &mut |k| t.get_key_value(k).map(|(a, b)| (a.span(), b)), out);
+            walk_table_like(
+                keys,
+                path,
+                &mut |k| t.get_key_value(k).map(|(a, b)| (a.span(), b)),
+                out,
+            );
         }
         Item::ArrayOfTables(a) => {
             for (i, t) in a.iter().enumerate() {
                 let p = format!("{path}[{i}]");
                 out.push(Entry { path: p.clone(), key_span: None, value_span: t.span() });
                 let keys = t.iter().map(|(k, _)| k.to_string()).collect();
-                walk_table_like(keys, &p, &mut |k| t.get_key_value(k).map(|(a, b)| (a.span(), b)), out);
+                walk_table_like(
+                    keys,
+                    &p,
+                    &mut |k| t.get_key_value(k).map(|(a, b)| (a.span(), b)),
+                    out,
+                );
             }
         }
         Item::Value(v) => walk_value(v, path, out),
@@ -147,7 +159,12 @@ fn walk_value(v: &Value, path: &str, out: &mut Vec<Entry>) {
     match v {
         Value::InlineTable(t) => {
             let keys = t.iter().map(|(k, _)| k.to_string()).collect();
-            walk_table_like(keys, path, &mut |k| t.get_key_value(k).map(|(a, b)| (a.span(), b)), out);
+            walk_table_like(
+                keys,
+                path,
+                &mut |k| t.get_key_value(k).map(|(a, b)| (a.span(), b)),
+                out,
+            );
         }
         Value::Array(a) => {
             for (i, e) in a.iter().enumerate() {
@@ -172,7 +189,9 @@ mod tests {
         assert_eq!(loc.locate("a.x"), (2, 5));
         assert_eq!(loc.locate("a.v[0].y[1].z"), (4, 15));
         // Absent key: nearest ancestor's key.
-        assert_eq!(loc.locate("a.v[0].w"), (3, 1).max(loc.locate("a.v[0].w")));
+        // Absent key: located at its nearest ancestor present in the file.
+        assert_eq!(loc.locate("a.v[0].w").0, 3);
+        assert_eq!(loc.locate("b.c"), (1, 1));
         let pos = src.find("z =").expect("present");
         assert_eq!(loc.path_at(pos), "a.v[0].y[1].z");
     }

@@ -87,9 +87,8 @@ pub fn parse_scenario_with_overrides(
     let raw = if overrides.is_empty() {
         raw
     } else {
-        overrides::apply_all(src, overrides).map_err(|(key, message)| {
-            ScenarioError::Invalid(vec![issue(key, message, true)])
-        })?
+        overrides::apply_all(src, overrides)
+            .map_err(|(key, message)| ScenarioError::Invalid(vec![issue(key, message, true)]))?
     };
     let mut checks = checks::Checks::default();
     let scenario = validate::scenario(&mut checks, &raw, file_name);

@@ -76,7 +76,13 @@ pub struct RawLane {
 
 impl Default for RawLane {
     fn default() -> Self {
-        Self { id: None, start: vec![0.0, 0.0], heading_deg: 0.0, priority: 0, segments: Vec::new() }
+        Self {
+            id: None,
+            start: vec![0.0, 0.0],
+            heading_deg: 0.0,
+            priority: 0,
+            segments: Vec::new(),
+        }
     }
 }
 

@@ -133,7 +133,10 @@ fn vehicle(
     c.unit(&format!("{k}.reflectivity"), v.reflectivity);
     c.non_negative(&format!("{k}.desired_speed_mps"), v.desired_speed_mps);
     if v.desired_speed_mps > 70.0 {
-        c.fail(format!("{k}.desired_speed_mps"), format!("must be <= 70, got {}", v.desired_speed_mps));
+        c.fail(
+            format!("{k}.desired_speed_mps"),
+            format!("must be <= 70, got {}", v.desired_speed_mps),
+        );
     }
     let initial_speed_mps = v.initial_speed_mps.unwrap_or(v.desired_speed_mps);
     if v.initial_speed_mps.is_some() {
@@ -235,7 +238,10 @@ fn sensors(c: &mut Checks, s: &RawSensors) -> SensorParams {
     c.positive("sensors.lidar.rotation_hz", l.rotation_hz);
     c.positive("sensors.lidar.frame_rate_hz", l.frame_rate_hz);
     let ratio = l.rotation_hz / l.frame_rate_hz;
-    if l.frame_rate_hz > 0.0 && l.rotation_hz > 0.0 && (ratio < 0.999 || (ratio - ratio.round()).abs() > 1e-6) {
+    if l.frame_rate_hz > 0.0
+        && l.rotation_hz > 0.0
+        && (ratio < 0.999 || (ratio - ratio.round()).abs() > 1e-6)
+    {
         c.fail(
             "sensors.lidar.frame_rate_hz",
             format!("must divide sensors.lidar.rotation_hz = {} evenly", l.rotation_hz),

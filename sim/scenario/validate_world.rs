@@ -8,7 +8,10 @@ pub fn world(c: &mut Checks, w: &RawWorld) -> WorldSpec {
     c.point("world.ground_z_m", [w.ground_z_m, 0.0]);
     c.unit("world.ground_reflectivity", w.ground_reflectivity);
     if w.lanes.is_empty() {
-        c.fail("world.lanes", "at least one lane is required ([[world.lanes]] with id and segments)");
+        c.fail(
+            "world.lanes",
+            "at least one lane is required ([[world.lanes]] with id and segments)",
+        );
     }
     let lanes: Vec<LaneSpec> = w.lanes.iter().enumerate().map(|(i, l)| lane(c, i, l)).collect();
     for (i, l) in lanes.iter().enumerate() {
@@ -49,7 +52,10 @@ fn lane(c: &mut Checks, i: usize, l: &RawLane) -> LaneSpec {
             (None, Some(r), Some(a)) => {
                 c.positive(&format!("{sk}.arc_radius_m"), r);
                 if !(a.is_finite() && a != 0.0 && a.abs() <= 360.0) {
-                    c.fail(format!("{sk}.arc_angle_deg"), format!("must be in [-360, 0) or (0, 360], got {a}"));
+                    c.fail(
+                        format!("{sk}.arc_angle_deg"),
+                        format!("must be in [-360, 0) or (0, 360], got {a}"),
+                    );
                 }
                 segments.push(Segment::Arc { arc_radius_m: r, arc_angle_deg: a });
             }

@@ -70,7 +70,11 @@ impl LaneGeom {
             };
             let end = g.pose_at(length_m);
             // Keep the heading unwrapped so that it stays continuous across segments.
-            pose = Pose2 { x_m: end.x_m, y_m: end.y_m, yaw_rad: pose.yaw_rad + curvature_inv_m * length_m };
+            pose = Pose2 {
+                x_m: end.x_m,
+                y_m: end.y_m,
+                yaw_rad: pose.yaw_rad + curvature_inv_m * length_m,
+            };
             s0 += length_m;
             segs.push(g);
         }

@@ -102,8 +102,7 @@ pub fn simulate(
         for (i, l) in live.iter_mut().enumerate() {
             let Some(l) = l else { continue };
             let rear = l.s - 0.5 * vs[i].length_m;
-            while l.next_group < groups[i].len() && rear > groups[i][l.next_group].end_m + margin
-            {
+            while l.next_group < groups[i].len() && rear > groups[i][l.next_group].end_m + margin {
                 if let Some(k) = l.held.iter().position(|&g| g == l.next_group) {
                     claims.release(&groups[i][l.next_group], i);
                     l.held.remove(k);
@@ -114,7 +113,9 @@ pub fn simulate(
         grant_requests(sc, routes, &groups, sides, &bodies, &mut claims, &mut live, &lane_priority);
         // Accelerations from the state at the start of the step, then integrate all at once.
         let acc: Vec<Option<f64>> = (0..vs.len())
-            .map(|i| live[i].as_ref().map(|l| accel(i, l, sc, routes, &groups[i], &bodies, &live, geoms)))
+            .map(|i| {
+                live[i].as_ref().map(|l| accel(i, l, sc, routes, &groups[i], &bodies, &live, geoms))
+            })
             .collect();
         for i in 0..vs.len() {
             let (Some(l), Some(a)) = (live[i].as_mut(), acc[i]) else { continue };
@@ -139,10 +140,7 @@ pub fn simulate(
 }
 
 fn fronts(live: &[Option<Live>], vs: &[crate::scenario::VehicleSpec]) -> Vec<Option<(f64, f64)>> {
-    live.iter()
-        .zip(vs)
-        .map(|(l, v)| l.as_ref().map(|l| (l.s + 0.5 * v.length_m, l.v)))
-        .collect()
+    live.iter().zip(vs).map(|(l, v)| l.as_ref().map(|l| (l.s + 0.5 * v.length_m, l.v))).collect()
 }
 
 /// Places vehicle `i` at its offset if its place is free; it holds the groups it stands in.
