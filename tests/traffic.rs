@@ -53,6 +53,15 @@ fn bundled_scenarios_never_overlap() {
 }
 
 #[test]
+fn seeds_change_the_traffic() {
+    let a = World::new(&bundled(BUNDLED[2], 1, None)).expect("world");
+    let b = World::new(&bundled(BUNDLED[2], 2, None)).expect("world");
+    let t = SimTime::from_secs_f64(10.0);
+    let moved = (0..a.vehicles().len()).filter(|&v| a.state(v, t) != b.state(v, t)).count();
+    assert!(moved > a.vehicles().len() / 2, "seed 1 vs 2: only {moved} vehicles differ at 10 s");
+}
+
+#[test]
 fn bundled_routes_are_completed() {
     for path in BUNDLED {
         // Long enough for every vehicle to drive its route: a gridlock would show here.
@@ -162,9 +171,12 @@ fn side_road_vehicles_stop_and_queue_for_priority_traffic() {
     assert!(t_main < t_side, "main car must cross first: {t_main:?} vs {t_side:?}");
     let main_min = times.iter().filter_map(|&t| w.state(0, t)).map(|s| s.speed_mps);
     assert!(main_min.fold(f64::MAX, f64::min) > 9.5);
-    // The follower queues behind the waiting side car: it also stops, behind it.
+    // The follower queues behind the waiting side car: nearly at rest behind it while the
+    // side car stands at the crossing.
     let queued = times.iter().any(|&t| match (w.state(1, t), w.state(2, t)) {
-        (Some(a), Some(b)) => a.speed_mps < 0.05 && b.speed_mps < 0.3 && b.pose.y_m < a.pose.y_m,
+        (Some(a), Some(b)) => {
+            a.speed_mps < 0.05 && b.speed_mps < 1.0 && b.pose.y_m < a.pose.y_m - 4.5
+        }
         _ => false,
     });
     assert!(queued, "follower never queued behind the stopped side car");

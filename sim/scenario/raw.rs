@@ -181,6 +181,8 @@ impl Default for RawParkedCar {
 #[serde(default, deny_unknown_fields)]
 pub struct RawTraffic {
     pub step_ms: u64,
+    pub desired_speed_jitter_frac: f64,
+    pub start_time_jitter_s: f64,
     pub idm: RawIdm,
     pub junction: RawJunction,
     pub vehicles: Vec<RawVehicle>,
@@ -190,6 +192,8 @@ impl Default for RawTraffic {
     fn default() -> Self {
         Self {
             step_ms: 10,
+            desired_speed_jitter_frac: 0.05,
+            start_time_jitter_s: 0.5,
             idm: RawIdm::default(),
             junction: RawJunction::default(),
             vehicles: Vec::new(),

@@ -112,6 +112,12 @@ pub struct ParkedCarSpec {
 pub struct TrafficSpec {
     /// Fixed integration step of the traffic model [ms].
     pub step_ms: u64,
+    /// Each vehicle's desired speed is scaled by `1 + u`, `u` uniform in [-frac, frac], drawn
+    /// from the seeded stream `(vehicle id, "traffic.desired_speed")`.
+    pub desired_speed_jitter_frac: f64,
+    /// Vehicles with `start_time_s > 0` appear up to this much later, uniform, drawn from the
+    /// stream `(vehicle id, "traffic.start_time")` [s].
+    pub start_time_jitter_s: f64,
     pub idm: IdmParams,
     pub junction: JunctionParams,
     pub vehicles: Vec<VehicleSpec>,

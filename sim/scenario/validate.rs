@@ -58,6 +58,8 @@ fn traffic(c: &mut Checks, t: &RawTraffic, world: &WorldSpec, duration_s: f64) -
     if !(1..=1000).contains(&t.step_ms) {
         c.fail("traffic.step_ms", format!("must be in [1, 1000], got {}", t.step_ms));
     }
+    c.half_open("traffic.desired_speed_jitter_frac", t.desired_speed_jitter_frac, 0.0, 1.0);
+    c.non_negative("traffic.start_time_jitter_s", t.start_time_jitter_s);
     let i = &t.idm;
     c.positive("traffic.idm.accel_mps2", i.accel_mps2);
     c.positive("traffic.idm.comfort_decel_mps2", i.comfort_decel_mps2);
@@ -93,6 +95,8 @@ fn traffic(c: &mut Checks, t: &RawTraffic, world: &WorldSpec, duration_s: f64) -
     }
     TrafficSpec {
         step_ms: t.step_ms,
+        desired_speed_jitter_frac: t.desired_speed_jitter_frac,
+        start_time_jitter_s: t.start_time_jitter_s,
         idm: IdmParams {
             accel_mps2: i.accel_mps2,
             comfort_decel_mps2: i.comfort_decel_mps2,

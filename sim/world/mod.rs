@@ -96,6 +96,7 @@ impl World {
             conflict::conflict_zones(&lanes, w_max + sc.traffic.junction.lateral_clearance_m);
         let n_steps = (duration.as_nanos() / step_ns) as usize + 1;
         let dt_s = step_ns as f64 * 1e-9;
+        let sc = &jittered(sc);
         let tracks = traffic::simulate(sc, &lanes, &routes, &zones, n_steps, dt_s);
         let vehicles = sc
             .traffic
@@ -212,4 +213,29 @@ impl World {
             })
             .collect()
     }
+}
+
+/// The scenario with each vehicle's seeded desired-speed and start-time variation applied
+/// (the only randomness of the traffic).
+fn jittered(sc: &Scenario) -> Scenario {
+    use rand::Rng;
+    let streams = crate::kernel::RngStreams::new(sc.scenario.seed);
+    let mut out = sc.clone();
+    let t = &sc.traffic;
+    let duration_s = sc.scenario.duration_s;
+    for (id, v) in out.traffic.vehicles.iter_mut().enumerate() {
+        if t.desired_speed_jitter_frac > 0.0 {
+            let f = t.desired_speed_jitter_frac;
+            let u: f64 = streams.stream(id as u64, "traffic.desired_speed").gen_range(-f..=f);
+            v.desired_speed_mps *= 1.0 + u;
+            v.initial_speed_mps = v.initial_speed_mps.min(v.desired_speed_mps);
+        }
+        if v.start_time_s > 0.0 && t.start_time_jitter_s > 0.0 {
+            let d: f64 = streams
+                .stream(id as u64, "traffic.start_time")
+                .gen_range(0.0..=t.start_time_jitter_s);
+            v.start_time_s = (v.start_time_s + d).min(duration_s);
+        }
+    }
+    out
 }

@@ -165,7 +165,13 @@ fn try_spawn(
             return None;
         }
     }
-    // Followers on our lanes must be able to stop behind us comfortably.
+    // Start no faster than what lets us stop behind the leader comfortably.
+    let mut v0 = v.initial_speed_mps;
+    if let Some((u, lead_rear)) = o.bodies.leader(i, route, s + h, HORIZON_M) {
+        let room = (lead_rear - (s + h) - p.min_gap_m).max(0.0);
+        v0 = v0.min(idm_speed_for_gap(p, room, o.fronts[u].map_or(0.0, |f| f.1)));
+    }
+    // Followers on our lanes must be able to slow to our speed behind us comfortably.
     let rear = s - h;
     let (k_rear, ds_rear) = route.locate(rear.max(0.0));
     let rear_lane = route.lanes[k_rear];
@@ -174,7 +180,8 @@ fn try_spawn(
             continue;
         };
         let gap = off + ds_rear - front_u;
-        if u != i && gap >= 0.0 && gap < v_u * v_u / (2.0 * p.comfort_decel_mps2) + p.min_gap_m {
+        let closing = (v_u * v_u - v0 * v0).max(0.0) / (2.0 * p.comfort_decel_mps2);
+        if u != i && gap >= 0.0 && gap < closing + p.min_gap_m {
             return None;
         }
     }
@@ -193,11 +200,11 @@ fn try_spawn(
             held.push(g);
         }
     }
-    // Start no faster than what lets us stop behind the leader comfortably.
-    let mut v0 = v.initial_speed_mps;
-    if let Some((_, lead_rear)) = o.bodies.leader(i, route, s + h, HORIZON_M) {
-        let room = (lead_rear - (s + h) - p.min_gap_m).max(0.0);
-        v0 = v0.min((2.0 * p.comfort_decel_mps2 * room).sqrt());
+    // Start slow enough to stop before the next group comfortably: the claim is asked for in
+    // the regular way from the next step on.
+    if let Some(g) = (next_group..groups.len()).find(|g| !held.contains(g)) {
+        let dist = (groups[g].start_m - margin - (s + h)).max(0.0);
+        v0 = v0.min(idm_speed_for_gap(p, dist, 0.0));
     }
     Some(Live { s, v: v0, next_group, held })
 }
@@ -319,4 +326,13 @@ fn curve_speed_limit(
         }
     }
     v
+}
+
+/// Largest speed `v` at which the IDM's desired dynamic gap `v T + v (v - v_lead) / (2 sqrt(a b))`
+/// fits in `room_m` (the gap beyond the jam distance), so that a vehicle placed there does not
+/// need more than about the comfortable deceleration [m/s].
+fn idm_speed_for_gap(p: &crate::scenario::IdmParams, room_m: f64, v_lead_mps: f64) -> f64 {
+    let c = 1.0 / (2.0 * (p.accel_mps2 * p.comfort_decel_mps2).sqrt());
+    let b = p.time_headway_s - c * v_lead_mps;
+    (-b + (b * b + 4.0 * c * room_m.max(0.0)).sqrt()) / (2.0 * c)
 }
