@@ -208,3 +208,79 @@ fn same_scenario_gives_identical_states() {
         }
     }
 }
+
+/// Distance from `p` to a polygon's boundary, zero inside.
+fn dist_to_polygon(p: [f64; 2], poly: &[[f64; 2]]) -> f64 {
+    let n = poly.len();
+    let mut inside = false;
+    let mut d = f64::MAX;
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        if (a[1] > p[1]) != (b[1] > p[1])
+            && p[0] < a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0])
+        {
+            inside = !inside;
+        }
+        let (ab, ap) = ([b[0] - a[0], b[1] - a[1]], [p[0] - a[0], p[1] - a[1]]);
+        let t = ((ap[0] * ab[0] + ap[1] * ab[1]) / (ab[0] * ab[0] + ab[1] * ab[1])).clamp(0.0, 1.0);
+        d = d.min((ap[0] - t * ab[0]).hypot(ap[1] - t * ab[1]));
+    }
+    if inside {
+        0.0
+    } else {
+        d
+    }
+}
+
+#[test]
+fn bundled_static_objects_stay_off_the_lanes() {
+    use slammot::scene::Shape;
+    // Half the widest vehicle (truck, 2.5 m) plus 0.3 m.
+    let clear_m = 1.55;
+    for path in BUNDLED {
+        let w = World::new(&bundled(path, 1, None)).expect("world");
+        let scene = w.static_scene();
+        assert!(scene.objects.len() >= 15, "{path}: only {} static objects", scene.objects.len());
+        for (l, line) in w.lane_polylines(0.5).iter().enumerate() {
+            for p in line {
+                for o in &scene.objects {
+                    let d = match &o.shape {
+                        Shape::Prism { footprint, .. } => dist_to_polygon(*p, footprint),
+                        Shape::Cylinder { center, radius_m, .. } => {
+                            (p[0] - center[0]).hypot(p[1] - center[1]) - radius_m
+                        }
+                        Shape::Sphere { center, radius_m } => {
+                            (p[0] - center[0]).hypot(p[1] - center[1]) - radius_m
+                        }
+                    };
+                    assert!(d > clear_m, "{path}: object {} within {d:.2} m of lane {l}", o.id);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn ground_truth_csv_has_one_row_per_present_vehicle() {
+    let w = World::new(&bundled(BUNDLED[0], 1, None)).expect("world");
+    let times = [SimTime::ZERO, SimTime::from_secs_f64(10.0)];
+    let mut out = Vec::new();
+    slammot::world::write_ground_truth_csv(&w, &times, &mut out).expect("write");
+    let text = String::from_utf8(out).expect("utf8");
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some(
+            "t_s,vehicle,name,class,is_cav,x_m,y_m,yaw_rad,speed_mps,yaw_rate_rps,length_m,\
+             width_m,height_m"
+        )
+    );
+    let rows: Vec<&str> = lines.collect();
+    let present: usize = times.iter().map(|&t| w.boxes_at(t).len()).sum();
+    assert_eq!(rows.len(), present);
+    let first: Vec<&str> = rows[0].split(',').collect();
+    assert_eq!(first.len(), 13);
+    let s = w.state(0, SimTime::ZERO).expect("vehicle 0 present at 0");
+    assert_eq!(first[5], format!("{:.4}", s.pose.x_m));
+    assert_eq!(first[0], "0.000000");
+}

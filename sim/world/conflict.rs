@@ -73,3 +73,51 @@ pub fn conflict_zones(geoms: &[LaneGeom], clearance_m: f64) -> Vec<ZoneSide> {
     }
     sides
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{LaneSpec, Segment};
+
+    fn straight(id: &str, start: [f64; 2], heading_deg: f64, len: f64) -> LaneGeom {
+        LaneGeom::new(&LaneSpec {
+            id: id.into(),
+            start,
+            heading_deg,
+            priority: 0,
+            segments: vec![Segment::Straight { straight_m: len }],
+        })
+    }
+
+    #[test]
+    fn crossing_lanes_get_a_zone_around_the_crossing_point() {
+        let lanes =
+            [straight("a", [-20.0, 0.0], 0.0, 40.0), straight("b", [0.0, -20.0], 90.0, 40.0)];
+        let z = conflict_zones(&lanes, 3.0);
+        assert_eq!(z.len(), 2);
+        // Perpendicular crossing at s = 20 on both: the zone is 20 +- 3 m (sampling 0.25 m).
+        for side in &z {
+            assert!(
+                (side.lo_m - 17.0).abs() <= 0.26 && (side.hi_m - 23.0).abs() <= 0.26,
+                "{side:?}"
+            );
+        }
+        assert_eq!((z[0].partner, z[1].partner), (1, 0));
+    }
+
+    #[test]
+    fn parallel_and_connected_lanes_do_not_conflict() {
+        let lanes = [
+            straight("a", [0.0, 0.0], 0.0, 30.0),
+            straight("b", [30.0, 3.5], 180.0, 30.0),
+            straight("c", [30.0, 0.0], 0.0, 30.0),
+        ];
+        assert!(conflict_zones(&lanes, 3.3).is_empty());
+        // Two lanes ending at the same point (a merge) do conflict near their ends.
+        let merge =
+            [straight("a", [0.0, 0.0], 0.0, 30.0), straight("m", [30.0, -30.0], 90.0, 30.0)];
+        let z = conflict_zones(&merge, 3.0);
+        assert_eq!(z.len(), 2);
+        assert!((z[0].hi_m - 30.0).abs() < 1e-9 && (z[1].hi_m - 30.0).abs() < 1e-9);
+    }
+}
