@@ -40,14 +40,38 @@ fn worst_overlap(w: &World) -> (f64, f64, usize, usize) {
     worst
 }
 
+/// Strongest deceleration over all vehicles and steps: (accel, vehicle name, time).
+fn hardest_braking(w: &World) -> (f64, String, f64) {
+    let mut worst = (0.0, String::new(), 0.0);
+    let step = w.step().as_nanos();
+    for v in w.vehicles() {
+        let mut t = 0;
+        while t <= w.duration().as_nanos() {
+            if let Some(s) = w.state(v.id, SimTime(t)) {
+                if s.accel_mps2 < worst.0 {
+                    worst = (s.accel_mps2, v.name.clone(), t as f64 * 1e-9);
+                }
+            }
+            t += step;
+        }
+    }
+    worst
+}
+
 #[test]
 fn bundled_scenarios_never_overlap() {
     for path in BUNDLED {
-        for seed in [1, 2, 3] {
+        for seed in 1..=5 {
             let w = World::new(&bundled(path, seed, None)).unwrap_or_else(|e| panic!("{e}"));
             let (iou, t, a, b) = worst_overlap(&w);
             let names = (&w.vehicles()[a].name, &w.vehicles()[b].name);
             assert!(iou == 0.0, "{path} seed {seed}: {names:?} overlap, IoU {iou:.4} at {t:.2} s");
+            // Nobody needs the emergency braking limit (8 m/s^2): the rule acts in time.
+            let (a_min, who, when) = hardest_braking(&w);
+            assert!(
+                a_min > -6.0,
+                "{path} seed {seed}: '{who}' brakes {a_min:.2} m/s^2 at {when:.2} s"
+            );
         }
     }
 }
@@ -100,6 +124,7 @@ fn bundled_cavs_stay_within_comm_range_most_of_the_time() {
             }
         }
         let frac = near as f64 / total.max(1) as f64;
+        eprintln!("{path}: CAV pairs within 70 m in {:.0}% of samples", frac * 100.0);
         assert!(frac >= 0.6, "{path}: CAV pairs within 70 m only {:.0}% of samples", frac * 100.0);
     }
 }

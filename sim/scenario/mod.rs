@@ -99,7 +99,10 @@ pub fn parse_scenario_with_overrides(
         .problems
         .into_iter()
         .map(|(key, message)| {
-            let from_override = overrides.iter().any(|(p, _)| key.starts_with(p.as_str()));
+            let from_override = overrides.iter().any(|(p, _)| {
+                key.strip_prefix(p.as_str())
+                    .is_some_and(|rest| rest.is_empty() || rest.starts_with(['.', '[']))
+            });
             (loc.span_of(&key), issue(key, message, from_override))
         })
         .collect();

@@ -6,6 +6,9 @@ pub enum WorldError {
     /// A vehicle route references a lane that does not exist (the scenario was not validated).
     #[error("vehicle '{vehicle}': route lane index {lane} does not exist")]
     BadRoute { vehicle: String, lane: usize },
+    /// A vehicle has no route (the scenario was not validated).
+    #[error("vehicle '{vehicle}': empty route")]
+    EmptyRoute { vehicle: String },
     /// The traffic step is zero or the duration is not positive.
     #[error("invalid timing: {0}")]
     BadTiming(String),

@@ -89,6 +89,9 @@ impl World {
             if let Some(&lane) = v.route_lanes.iter().find(|&&l| l >= lanes.len()) {
                 return Err(WorldError::BadRoute { vehicle: v.name.clone(), lane });
             }
+            if v.route_lanes.is_empty() {
+                return Err(WorldError::EmptyRoute { vehicle: v.name.clone() });
+            }
             routes.push(Route::new(&v.route_lanes, &lanes));
         }
         let w_max = sc.traffic.vehicles.iter().map(|v| v.width_m).fold(0.0, f64::max);
