@@ -136,6 +136,9 @@ const YIELD: &str = r#"
 name = "yield"
 duration_s = 20.0
 
+[traffic]
+desired_speed_jitter_frac = 0.0
+
 [[world.lanes]]
 id = "main"
 start = [-60, 0]

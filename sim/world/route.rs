@@ -61,3 +61,46 @@ impl Route {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{LaneSpec, Segment};
+
+    #[test]
+    fn route_coordinates_span_consecutive_lanes() {
+        let spec = |id: &str, start: [f64; 2], heading_deg: f64, seg: Segment| LaneSpec {
+            id: id.into(),
+            start,
+            heading_deg,
+            priority: 0,
+            segments: vec![seg],
+        };
+        let geoms = [
+            LaneGeom::new(&spec("a", [0.0, 0.0], 0.0, Segment::Straight { straight_m: 10.0 })),
+            LaneGeom::new(&spec(
+                "b",
+                [10.0, 0.0],
+                0.0,
+                Segment::Arc { arc_radius_m: 5.0, arc_angle_deg: 90.0 },
+            )),
+        ];
+        let r = Route::new(&[0, 1], &geoms);
+        let quarter = 5.0 * std::f64::consts::FRAC_PI_2;
+        assert!((r.length_m - (10.0 + quarter)).abs() < 1e-12);
+        assert_eq!(r.locate(4.0), (0, 4.0));
+        let (k, ds) = r.locate(12.0);
+        assert_eq!(k, 1);
+        assert!((ds - 2.0).abs() < 1e-12);
+        let end = r.pose_at(r.length_m, &geoms);
+        assert!((end.x_m - 15.0).abs() < 1e-9 && (end.y_m - 5.0).abs() < 1e-9);
+        assert!((r.curvature_at(12.0, &geoms) - 0.2).abs() < 1e-12);
+        let pieces = r.pieces(8.0, 12.0, &geoms);
+        assert_eq!(pieces.len(), 2);
+        assert_eq!((pieces[0].0, pieces[0].1, pieces[0].2), (0, 8.0, 10.0));
+        assert_eq!(pieces[1].0, 1);
+        assert!((pieces[1].2 - 2.0).abs() < 1e-12);
+        assert_eq!(r.offset_of(1), Some(10.0));
+        assert_eq!(r.offset_of(5), None);
+    }
+}
