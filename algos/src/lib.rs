@@ -13,6 +13,7 @@
 //!  geometry: Pose2 (SE(2)), Pose3 (SE(2) + height), OrientedBox / Box3, rotated BEV IoU
 //! ```
 
+pub mod codec;
 pub mod geometry;
 pub mod perception;
 

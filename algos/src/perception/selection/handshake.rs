@@ -1,0 +1,187 @@
+//! Policies with a first round: when2com (threshold on a matching score), who2com (top-k of it)
+//! and ce (the paper: complementarity of dynamic masks, then request-map sparsity).
+//!
+//! The matching score stands in for When2com/Who2com's learned key-query matching: it is
+//! computed from confidence and request maps, see [`match_score`].
+
+use super::cells::{complementarity, match_score};
+use super::policies::ce_cells;
+use super::{
+    AgentId, Candidate, EgoView, Handshake, NeighbourView, Payload, Reply, SelectionPolicy,
+};
+use serde::{Deserialize, Serialize};
+
+fn score_reply(nb: &NeighbourView) -> Option<Reply> {
+    let n = nb.ego_request?;
+    Some(Reply::MatchScore(match_score(nb.confidence, n)))
+}
+
+fn score_of(c: &Candidate) -> Option<f64> {
+    match &c.reply {
+        Some(Reply::MatchScore(s)) if s.is_finite() => Some(*s),
+        _ => None,
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct When2comParams {
+    /// Neighbours with a matching score >= budget are selected. Default 0.2.
+    pub budget: f64,
+}
+
+impl Default for When2comParams {
+    fn default() -> Self {
+        Self { budget: 0.2 }
+    }
+}
+
+/// When2com-like: handshake, threshold, full feature maps from the selected.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct When2com {
+    pub params: When2comParams,
+}
+
+impl SelectionPolicy for When2com {
+    fn name(&self) -> &'static str {
+        "when2com"
+    }
+    fn handshake(&self) -> Handshake {
+        Handshake::MatchScore
+    }
+    fn reply(&self, nb: &NeighbourView) -> Option<Reply> {
+        score_reply(nb)
+    }
+    fn select(&self, _: &EgoView, c: &[Candidate]) -> Vec<AgentId> {
+        c.iter()
+            .filter(|c| score_of(c).is_some_and(|s| s >= self.params.budget))
+            .map(|c| c.id)
+            .collect()
+    }
+    fn payload(&self, _: &NeighbourView) -> Payload {
+        Payload::FullFeatures
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Who2comParams {
+    /// Number of neighbours selected (best matching scores, > 0). Default 1.
+    pub budget: f64,
+}
+
+impl Default for Who2comParams {
+    fn default() -> Self {
+        Self { budget: 1.0 }
+    }
+}
+
+/// Who2com-like: handshake, top-1 (top-`budget`), full feature maps from the selected.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Who2com {
+    pub params: Who2comParams,
+}
+
+impl SelectionPolicy for Who2com {
+    fn name(&self) -> &'static str {
+        "who2com"
+    }
+    fn handshake(&self) -> Handshake {
+        Handshake::MatchScore
+    }
+    fn reply(&self, nb: &NeighbourView) -> Option<Reply> {
+        score_reply(nb)
+    }
+    fn select(&self, _: &EgoView, c: &[Candidate]) -> Vec<AgentId> {
+        let mut scored: Vec<(f64, usize)> = c
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| score_of(c).filter(|s| *s > 0.0).map(|s| (s, i)))
+            .collect();
+        scored.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        let k = self.params.budget.max(0.0).min(c.len() as f64) as usize;
+        let mut keep: Vec<usize> = scored.into_iter().take(k).map(|(_, i)| i).collect();
+        keep.sort_unstable();
+        keep.into_iter().map(|i| c[i].id).collect()
+    }
+    fn payload(&self, _: &NeighbourView) -> Payload {
+        Payload::FullFeatures
+    }
+}
+
+/// Parameters of the paper's policy.
+///
+/// f1 (ego side): with IoU = |D_e & D_n| / |D_e | D_n| (the paper's ratio), a neighbour is
+/// selected when `1 - IoU >= min_complementarity` (low overlap: its objects are not those the
+/// ego already sees) and it marks at least `min_new_cells` dynamic cells the ego does not
+/// (1 - IoU alone is also high when the neighbour sees less than the ego). At most
+/// `max_neighbours`, most complementary first.
+///
+/// f2 (neighbour side): M = cells with C_n . N_e > `budget`, best `max_cells` at most.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CeParams {
+    /// Threshold of f2 on C_n . N_e. Default 0.2 (the dynamic-mask threshold).
+    pub budget: f64,
+    /// Default 0.2.
+    pub min_complementarity: f64,
+    /// Default 20 cells = 3.2 m^2 at 0.4 m, half a car footprint.
+    pub min_new_cells: usize,
+    pub max_neighbours: usize,
+    pub max_cells: usize,
+}
+
+impl Default for CeParams {
+    fn default() -> Self {
+        Self {
+            budget: 0.2,
+            min_complementarity: 0.2,
+            min_new_cells: 20,
+            max_neighbours: usize::MAX,
+            max_cells: usize::MAX,
+        }
+    }
+}
+
+/// CE CoBEVT's selection: complementary vehicles, request-map-sparse features.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Ce {
+    pub params: CeParams,
+}
+
+impl Ce {
+    /// f1 for one neighbour mask (in the ego grid): the complementarity 1 - IoU when selected.
+    pub fn decide(&self, ego: &EgoView, dn: &crate::perception::BinaryMask) -> Option<f64> {
+        let (iou, new_cells) = complementarity(ego.dynamic, dn);
+        let v = 1.0 - iou;
+        (v >= self.params.min_complementarity && new_cells >= self.params.min_new_cells)
+            .then_some(v)
+    }
+}
+
+impl SelectionPolicy for Ce {
+    fn name(&self) -> &'static str {
+        "ce"
+    }
+    fn handshake(&self) -> Handshake {
+        Handshake::DynamicMask
+    }
+    fn reply(&self, nb: &NeighbourView) -> Option<Reply> {
+        Some(Reply::DynamicMask(nb.dynamic.clone()))
+    }
+    fn select(&self, ego: &EgoView, c: &[Candidate]) -> Vec<AgentId> {
+        let mut scored: Vec<(f64, usize)> = c
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| match &c.reply {
+                Some(Reply::DynamicMask(m)) => self.decide(ego, m).map(|v| (v, i)),
+                _ => None,
+            })
+            .collect();
+        scored.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        scored.truncate(self.params.max_neighbours);
+        let mut keep: Vec<usize> = scored.into_iter().map(|(_, i)| i).collect();
+        keep.sort_unstable();
+        keep.into_iter().map(|i| c[i].id).collect()
+    }
+    fn payload(&self, nb: &NeighbourView) -> Payload {
+        Payload::SparseFeatures { cells: ce_cells(nb, self.params.budget, self.params.max_cells) }
+    }
+}

@@ -1,0 +1,132 @@
+//! Synthetic sweeps for tests and benchmarks: a spinning LiDAR ray-cast against a flat ground
+//! plane and box-shaped objects (vehicles, walls), with occlusion. Not a sensor model of the
+//! simulator; only a way to build constructed scenes with known ground truth.
+
+use crate::geometry::{Box3, LidarPoint, PointCloud, Pose2};
+use rand::Rng;
+use rand_distr::{Distribution, Normal};
+
+/// A box in the world with the intensity its returns carry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SceneBox {
+    pub shape: Box3,
+    pub intensity: f32,
+}
+
+/// A spinning LiDAR: `channels` beams evenly spread over [`min_elevation_deg`,
+/// `max_elevation_deg`], `azimuth_steps` firings per turn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SyntheticLidar {
+    pub channels: usize,
+    pub azimuth_steps: usize,
+    pub min_elevation_deg: f64,
+    pub max_elevation_deg: f64,
+    pub max_range_m: f64,
+    pub mount_height_m: f64,
+    /// Gaussian range noise sigma [m]; 0 for none.
+    pub range_noise_m: f64,
+}
+
+impl Default for SyntheticLidar {
+    /// 64 x 1024 rays (65 536, about one OPV2V sweep), +2 to -25 degrees, 120 m, 1.9 m mount.
+    fn default() -> Self {
+        Self {
+            channels: 64,
+            azimuth_steps: 1024,
+            min_elevation_deg: -25.0,
+            max_elevation_deg: 2.0,
+            max_range_m: 120.0,
+            mount_height_m: 1.9,
+            range_noise_m: 0.0,
+        }
+    }
+}
+
+/// Entry distance of the ray `o + t d` into the box, if it hits in front of the origin.
+fn ray_box(o: [f64; 3], d: [f64; 3], b: &Box3) -> Option<f64> {
+    let q = b.bev.pose().inverse_transform_point([o[0], o[1]]);
+    let (s, c) = b.bev.yaw_rad.sin_cos();
+    let dl = [c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]];
+    let ol = [q[0], q[1], o[2]];
+    let lo = [-0.5 * b.bev.length_m, -0.5 * b.bev.width_m, b.z_min_m];
+    let hi = [0.5 * b.bev.length_m, 0.5 * b.bev.width_m, b.z_min_m + b.height_m];
+    let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
+    for k in 0..3 {
+        if dl[k].abs() < 1e-12 {
+            if ol[k] < lo[k] || ol[k] > hi[k] {
+                return None;
+            }
+            continue;
+        }
+        let (a, bb) = ((lo[k] - ol[k]) / dl[k], (hi[k] - ol[k]) / dl[k]);
+        t0 = t0.max(a.min(bb));
+        t1 = t1.min(a.max(bb));
+        if t0 > t1 {
+            return None;
+        }
+    }
+    (t0 > 0.0).then_some(t0)
+}
+
+impl SyntheticLidar {
+    /// One sweep from a sensor at `pose` (world frame), points in the sensor frame.
+    pub fn scan(&self, pose: &Pose2, scene: &[SceneBox], rng: &mut impl Rng) -> PointCloud {
+        let noise = Normal::new(0.0, self.range_noise_m.max(0.0)).ok();
+        let mut points = Vec::with_capacity(self.channels * self.azimuth_steps);
+        let o = [pose.x_m, pose.y_m, self.mount_height_m];
+        for ch in 0..self.channels {
+            let frac = if self.channels > 1 { ch as f64 / (self.channels - 1) as f64 } else { 0.0 };
+            let el = (self.min_elevation_deg
+                + frac * (self.max_elevation_deg - self.min_elevation_deg))
+                .to_radians();
+            for az in 0..self.azimuth_steps {
+                let a = az as f64 / self.azimuth_steps as f64 * std::f64::consts::TAU;
+                let ds = [el.cos() * a.cos(), el.cos() * a.sin(), el.sin()];
+                let dw = pose.transform_point([ds[0], ds[1]]);
+                let d = [dw[0] - pose.x_m, dw[1] - pose.y_m, ds[2]];
+                let mut best = (self.max_range_m, -1.0f32);
+                if d[2] < 0.0 {
+                    best = (best.0.min(-o[2] / d[2]), 0.15);
+                    if best.0 >= self.max_range_m {
+                        best.1 = -1.0;
+                    }
+                }
+                for b in scene {
+                    if let Some(t) = ray_box(o, d, &b.shape).filter(|t| *t < best.0) {
+                        best = (t, b.intensity);
+                    }
+                }
+                if best.1 < 0.0 {
+                    continue;
+                }
+                let t = best.0 + noise.map_or(0.0, |n| n.sample(rng));
+                points.push(LidarPoint {
+                    x_m: (t * ds[0]) as f32,
+                    y_m: (t * ds[1]) as f32,
+                    z_m: (t * ds[2]) as f32,
+                    intensity: best.1,
+                    time_offset_s: 0.0,
+                });
+            }
+        }
+        PointCloud { stamp_ns: 0, points }
+    }
+}
+
+/// A car-sized box (3.9 x 1.6 x 1.5 m) standing on the ground.
+pub fn car(x_m: f64, y_m: f64, yaw_rad: f64) -> SceneBox {
+    use crate::geometry::OrientedBox;
+    SceneBox {
+        shape: Box3 {
+            bev: OrientedBox::new(x_m, y_m, yaw_rad, 3.9, 1.6),
+            z_min_m: 0.0,
+            height_m: 1.5,
+        },
+        intensity: 0.6,
+    }
+}
+
+/// A wall (building face) of the given footprint and height.
+pub fn wall(bev: crate::geometry::OrientedBox, height_m: f64) -> SceneBox {
+    SceneBox { shape: Box3 { bev, z_min_m: 0.0, height_m }, intensity: 0.4 }
+}

@@ -1,0 +1,275 @@
+//! Constructed scenes (ray-cast ground, box vehicles, walls) for the single-vehicle front end,
+//! fusion, selection policies and codecs.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use slammot_algos::codec;
+use slammot_algos::geometry::{bev_iou, OrientedBox, PointCloud, Pose2};
+use slammot_algos::perception::fusion::{
+    fuse_boxes, fuse_received, warp_mask, warp_values, AttentionFusion, FeatureFusion, MaxFusion,
+    MeanFusion, Received,
+};
+use slammot_algos::perception::selection::{
+    Candidate, Ce, EgoView, Full, NeighbourView, Payload, SelectionPolicy, When2com, Who2com,
+};
+use slammot_algos::perception::synthetic::{car, wall, SceneBox, SyntheticLidar};
+use slammot_algos::perception::{
+    decode_boxes, rotated_nms, BevDetector, BevGrid, ClassicalBevDetector, DecoderParams,
+    Detection, DetectorParams, FrontEnd, PillarParams,
+};
+
+fn detector() -> ClassicalBevDetector {
+    let grid = BevGrid::square_51_2m();
+    ClassicalBevDetector {
+        params: DetectorParams {
+            pillars: PillarParams { grid, ..Default::default() },
+            ..Default::default()
+        },
+    }
+}
+
+/// Sweep of a sensor at `pose` (world), seed for the range noise.
+fn sweep(pose: &Pose2, scene: &[SceneBox], seed: u64) -> PointCloud {
+    let lidar = SyntheticLidar { range_noise_m: 0.02, ..Default::default() };
+    lidar.scan(pose, scene, &mut ChaCha8Rng::seed_from_u64(seed))
+}
+
+/// Best IoU of any detection with `truth`.
+fn best_iou(dets: &[Detection], truth: &OrientedBox) -> f64 {
+    dets.iter().map(|d| bev_iou(&d.bbox, truth)).fold(0.0, f64::max)
+}
+
+#[test]
+fn visible_car_is_detected() {
+    let det = detector();
+    for (seed, (x, y, yaw)) in
+        [(12.0, 3.0, 0.3), (-18.0, -6.0, 1.2), (25.0, -10.0, -0.7)].into_iter().enumerate()
+    {
+        let scene = [car(x, y, yaw)];
+        let fe = det.front_end(&sweep(&Pose2::IDENTITY, &scene, seed as u64));
+        let iou = best_iou(&fe.detections, &scene[0].shape.bev);
+        assert!(
+            iou > 0.5,
+            "seed {seed}: car at ({x}, {y}, {yaw}) best IoU {iou:.3}, dets {:?}",
+            fe.detections
+        );
+        assert_eq!(fe.detections.len(), 1, "seed {seed}: {:?}", fe.detections);
+        assert!(fe.dynamic.count() > 0 && fe.confidence.iter().all(|c| (0.0..=1.0).contains(c)));
+    }
+}
+
+#[test]
+fn walls_are_not_cars() {
+    let det = detector();
+    // A tall building face at 25 m (its top is seen) and a long 2 m high wall at 8 m.
+    let far = OrientedBox::new(25.0, 0.0, 1.5708, 20.0, 0.4);
+    let near = OrientedBox::new(0.0, -8.0, 0.0, 16.0, 0.3);
+    let scene = [wall(far, 8.0), wall(near, 2.0), car(6.0, 6.0, 0.0)];
+    for seed in 0..3u64 {
+        let fe = det.front_end(&sweep(&Pose2::IDENTITY, &scene, seed));
+        for d in &fe.detections {
+            let on_wall = bev_iou(&d.bbox, &far) > 0.0 || bev_iou(&d.bbox, &near) > 0.0;
+            assert!(!on_wall, "seed {seed}: wall detected as a car: {d:?}");
+        }
+        assert!(
+            best_iou(&fe.detections, &scene[2].shape.bev) > 0.5,
+            "seed {seed}: {:?}",
+            fe.detections
+        );
+    }
+}
+
+#[test]
+fn rotated_nms_removes_duplicates_of_late_fusion() {
+    let det = detector();
+    let scene = [car(10.0, 4.0, 0.2)];
+    let other = Pose2::new(20.0, 8.0, 3.0);
+    let ego = det.front_end(&sweep(&Pose2::IDENTITY, &scene, 1)).detections;
+    let theirs = det.front_end(&sweep(&other, &scene, 2)).detections;
+    assert_eq!((ego.len(), theirs.len()), (1, 1), "ego {ego:?} theirs {theirs:?}");
+    let fused = fuse_boxes(&ego, &[(&theirs, other)], &DecoderParams::default());
+    assert_eq!(fused.len(), 1, "{fused:?}");
+    let mut both = ego.clone();
+    both.extend(theirs.iter().map(|d| Detection { bbox: d.bbox.transformed(&other), ..*d }));
+    assert_eq!(rotated_nms(&both, 0.15).len(), 1);
+}
+
+/// The cooperation scene: a building hides car H from the ego; neighbour A sees H and the shared
+/// car S; neighbour B sees only S (and the building), like the ego.
+struct Coop {
+    hidden: OrientedBox,
+    ego: FrontEnd,
+    a: FrontEnd,
+    b: FrontEnd,
+    a_pose: Pose2,
+    b_pose: Pose2,
+}
+
+fn coop_scene(seed: u64) -> Coop {
+    let building = wall(OrientedBox::new(10.0, 0.0, 0.0, 6.0, 4.0), 8.0);
+    let hidden = car(20.0, 0.5, 0.0);
+    let shared = car(5.0, 8.0, 0.0);
+    let scene = [building, hidden, shared];
+    let (a_pose, b_pose) = (Pose2::new(20.0, 12.0, -1.5708), Pose2::new(-8.0, -2.0, 0.0));
+    let det = detector();
+    let ego_cloud = sweep(&Pose2::IDENTITY, &scene, seed);
+    let hidden_box = hidden.shape.bev;
+    let on_hidden = ego_cloud
+        .points
+        .iter()
+        .filter(|p| p.z_m > -1.6 && hidden_box.contains([f64::from(p.x_m), f64::from(p.y_m)]))
+        .count();
+    assert_eq!(on_hidden, 0, "seed {seed}: the ego must not see the hidden car");
+    Coop {
+        hidden: hidden_box,
+        ego: det.front_end(&ego_cloud),
+        a: det.front_end(&sweep(&a_pose, &scene, seed + 100)),
+        b: det.front_end(&sweep(&b_pose, &scene, seed + 200)),
+        a_pose,
+        b_pose,
+    }
+}
+
+fn ego_view(fe: &FrontEnd) -> EgoView<'_> {
+    EgoView {
+        grid: &fe.features.grid,
+        confidence: &fe.confidence,
+        dynamic: &fe.dynamic,
+        request: &fe.request,
+    }
+}
+
+/// Runs a policy's handshake and payload round; returns the received maps and the bytes sent
+/// (request + replies + payloads).
+fn run_policy(
+    c: &Coop,
+    policy: &dyn SelectionPolicy,
+) -> (Vec<(u32, slammot_algos::perception::FeatureMap)>, usize) {
+    let grid = c.ego.features.grid;
+    let mut bytes = 0;
+    let request_msg = codec::encode_quantized(grid.rows(), grid.cols(), &c.ego.request);
+    let (_, _, request) = codec::decode_quantized(&request_msg).unwrap_or_default();
+    if policy.sends_request_map() {
+        bytes += request_msg.len();
+    }
+    let nbs = [(1u32, &c.a, c.a_pose), (2u32, &c.b, c.b_pose)];
+    let warped_requests: Vec<Vec<f32>> = nbs
+        .iter()
+        .map(|(_, _, pose)| warp_values(&grid, &request, &grid, &pose.inverse(), 0.0))
+        .collect();
+    let views: Vec<NeighbourView> = nbs
+        .iter()
+        .zip(&warped_requests)
+        .map(|((_, fe, _), req)| NeighbourView {
+            features: &fe.features,
+            confidence: &fe.confidence,
+            dynamic: &fe.dynamic,
+            ego_request: policy.sends_request_map().then_some(req.as_slice()),
+        })
+        .collect();
+    let mut candidates = Vec::new();
+    for ((id, _, pose), view) in nbs.iter().zip(&views) {
+        let reply = policy.reply(view).map(|r| match r {
+            slammot_algos::perception::selection::Reply::DynamicMask(m) => {
+                let msg = codec::encode_mask(&m);
+                bytes += msg.len();
+                let m = codec::decode_mask(&msg).unwrap_or(m);
+                slammot_algos::perception::selection::Reply::DynamicMask(warp_mask(
+                    &grid, &m, &grid, pose,
+                ))
+            }
+            other => {
+                bytes += 8;
+                other
+            }
+        });
+        candidates.push(Candidate { id: *id, reply });
+    }
+    let selected = policy.select(&ego_view(&c.ego), &candidates);
+    let mut received = Vec::new();
+    for ((id, fe, _), view) in nbs.iter().zip(&views) {
+        if !selected.contains(id) {
+            continue;
+        }
+        let msg = match policy.payload(view) {
+            Payload::FullFeatures => codec::encode_full_features(&fe.features),
+            Payload::SparseFeatures { cells } => {
+                codec::encode_sparse_features(&fe.features.select_cells(&cells))
+            }
+            other => panic!("unexpected payload {other:?}"),
+        };
+        bytes += msg.len();
+        let map = codec::decode_features(&msg, &grid).map_err(|e| format!("{e}"));
+        received.push((*id, map.unwrap_or_else(|e| panic!("decode: {e}"))));
+    }
+    (received, bytes)
+}
+
+fn fused_iou(
+    c: &Coop,
+    received: &[(u32, slammot_algos::perception::FeatureMap)],
+    fusion: &dyn FeatureFusion,
+    pose_error: Pose2,
+) -> f64 {
+    let inputs: Vec<Received> = received
+        .iter()
+        .map(|(id, m)| {
+            let truth = if *id == 1 { c.a_pose } else { c.b_pose };
+            Received { features: m, sender_in_ego: truth.compose(&pose_error) }
+        })
+        .collect();
+    let fused = fuse_received(&c.ego.features, &inputs, fusion);
+    best_iou(&decode_boxes(&fused, &DecoderParams::default()), &c.hidden)
+}
+
+#[test]
+fn hidden_car_found_only_with_fusion() {
+    for seed in 0..3u64 {
+        let c = coop_scene(seed);
+        let alone = best_iou(&c.ego.detections, &c.hidden);
+        assert!(alone < 0.1, "seed {seed}: ego alone IoU {alone:.3}");
+        let (full, _) = run_policy(&c, &Full::default());
+        assert_eq!(full.len(), 2, "seed {seed}");
+        for f in [&AttentionFusion::default() as &dyn FeatureFusion, &MaxFusion, &MeanFusion] {
+            let iou = fused_iou(&c, &full, f, Pose2::IDENTITY);
+            assert!(iou > 0.5, "seed {seed}: full + {} fusion IoU {iou:.3}", f.name());
+        }
+        let (ce, _) = run_policy(&c, &Ce::default());
+        let iou = fused_iou(&c, &ce, &AttentionFusion::default(), Pose2::IDENTITY);
+        assert!(iou > 0.5, "seed {seed}: ce IoU {iou:.3}");
+    }
+}
+
+#[test]
+fn ce_selects_the_complementary_neighbour_with_fewer_bytes() {
+    for seed in 0..3u64 {
+        let c = coop_scene(seed);
+        let (ce, ce_bytes) = run_policy(&c, &Ce::default());
+        let ids: Vec<u32> = ce.iter().map(|(id, _)| *id).collect();
+        assert_eq!(ids, vec![1], "seed {seed}: ce must pick A (sees the hidden car) only");
+        let (_, full_bytes) = run_policy(&c, &Full::default());
+        assert!(ce_bytes * 10 < full_bytes, "seed {seed}: ce {ce_bytes} B vs full {full_bytes} B");
+        let (w2, _) = run_policy(&c, &Who2com::default());
+        assert_eq!(
+            w2.iter().map(|(id, _)| *id).collect::<Vec<_>>(),
+            vec![1],
+            "seed {seed}: who2com"
+        );
+        let (wh, _) = run_policy(&c, &When2com::default());
+        assert!(wh.iter().any(|(id, _)| *id == 1), "seed {seed}: when2com");
+    }
+}
+
+#[test]
+fn pose_error_degrades_fused_detection() {
+    for seed in 0..3u64 {
+        let c = coop_scene(seed);
+        let (full, _) = run_policy(&c, &Full::default());
+        let f = AttentionFusion::default();
+        let perfect = fused_iou(&c, &full, &f, Pose2::IDENTITY);
+        // A's x axis points to -y in the ego frame: a 0.6 m error along A's x is a lateral shift
+        // of the hidden car's box.
+        let noisy = fused_iou(&c, &full, &f, Pose2::new(0.6, 0.0, 0.0));
+        assert!(noisy < perfect - 0.1, "seed {seed}: perfect {perfect:.3} noisy {noisy:.3}");
+    }
+}
