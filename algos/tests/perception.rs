@@ -17,6 +17,7 @@ use slammot_algos::perception::{
     decode_boxes, rotated_nms, BevDetector, BevGrid, ClassicalBevDetector, DecoderParams,
     Detection, DetectorParams, FrontEnd, PillarParams,
 };
+use std::f64::consts::FRAC_PI_2;
 
 fn detector() -> ClassicalBevDetector {
     let grid = BevGrid::square_51_2m();
@@ -62,7 +63,7 @@ fn visible_car_is_detected() {
 fn walls_are_not_cars() {
     let det = detector();
     // A tall building face at 25 m (its top is seen) and a long 2 m high wall at 8 m.
-    let far = OrientedBox::new(25.0, 0.0, 1.5708, 20.0, 0.4);
+    let far = OrientedBox::new(25.0, 0.0, FRAC_PI_2, 20.0, 0.4);
     let near = OrientedBox::new(0.0, -8.0, 0.0, 16.0, 0.3);
     let scene = [wall(far, 8.0), wall(near, 2.0), car(6.0, 6.0, 0.0)];
     for seed in 0..3u64 {
@@ -110,7 +111,7 @@ fn coop_scene(seed: u64) -> Coop {
     let hidden = car(20.0, 0.5, 0.0);
     let shared = car(5.0, 8.0, 0.0);
     let scene = [building, hidden, shared];
-    let (a_pose, b_pose) = (Pose2::new(20.0, 12.0, -1.5708), Pose2::new(-8.0, -2.0, 0.0));
+    let (a_pose, b_pose) = (Pose2::new(20.0, 12.0, -FRAC_PI_2), Pose2::new(-8.0, -2.0, 0.0));
     let det = detector();
     let ego_cloud = sweep(&Pose2::IDENTITY, &scene, seed);
     let hidden_box = hidden.shape.bev;
@@ -272,4 +273,171 @@ fn pose_error_degrades_fused_detection() {
         let noisy = fused_iou(&c, &full, &f, Pose2::new(0.6, 0.0, 0.0));
         assert!(noisy < perfect - 0.1, "seed {seed}: perfect {perfect:.3} noisy {noisy:.3}");
     }
+}
+
+// ---------------------------------------------------------------- fusion of sparse maps
+
+fn one_cell_map(
+    grid: BevGrid,
+    idx: usize,
+    count: f32,
+    height: f32,
+) -> slammot_algos::perception::FeatureMap {
+    let mut m =
+        slammot_algos::perception::FeatureMap::empty(grid, slammot_algos::perception::NUM_CHANNELS);
+    m.present[idx] = true;
+    let c = m.cell_mut(idx);
+    c[0] = count;
+    c[2] = height;
+    m
+}
+
+#[test]
+fn missing_cells_do_not_take_part_in_fusion() {
+    let grid = BevGrid::square_51_2m();
+    let (i, j) = (1000usize, 2000usize);
+    let ego = one_cell_map(grid, i, 1.0, 1.2);
+    let mut nb = one_cell_map(grid, j, 2.0, 0.7);
+    nb.present[i] = false;
+    for f in [&AttentionFusion::default() as &dyn FeatureFusion, &MaxFusion, &MeanFusion] {
+        let fused = f.fuse(&[ego.clone(), nb.clone()]);
+        assert_eq!(fused.cell(i)[2], 1.2, "{}: ego-only cell", f.name());
+        assert_eq!(fused.cell(j)[2], 0.7, "{}: neighbour-only cell", f.name());
+        assert!(fused.present[i] && fused.present[j] && !fused.present[3000], "{}", f.name());
+    }
+    // Where both observe, mean and max differ as they should.
+    let both = one_cell_map(grid, i, 1.0, 0.4);
+    assert!((MeanFusion.fuse(&[ego.clone(), both.clone()]).cell(i)[2] - 0.8).abs() < 1e-6);
+    assert_eq!(MaxFusion.fuse(&[ego, both]).cell(i)[2], 1.2);
+}
+
+#[test]
+fn warp_moves_cells_with_the_pose() {
+    let grid = BevGrid::square_51_2m();
+    let src_idx = grid.index_of(5.1, 2.1).unwrap_or(0);
+    let m = one_cell_map(grid, src_idx, 1.0, 1.0);
+    // Sender 10 m ahead of the ego, turned by 90 degrees: its (5.1, 2.1) is the ego's (7.9, 5.1).
+    let pose = Pose2::new(10.0, 0.0, std::f64::consts::FRAC_PI_2);
+    let w = slammot_algos::perception::fusion::warp_features(&m, &grid, &pose);
+    let dst = grid.index_of(7.9, 5.1).unwrap_or(0);
+    assert!(w.present[dst] && w.cell(dst)[2] == 1.0);
+    assert_eq!(w.present_count(), 1);
+}
+
+// ---------------------------------------------------------------- codecs
+
+fn sample_messages() -> Vec<Vec<u8>> {
+    let c = coop_scene(7);
+    let grid = c.ego.features.grid;
+    let sparse = c.a.features.select_cells(&c.a.dynamic.indices());
+    let cloud = sweep(&Pose2::IDENTITY, &[car(8.0, 2.0, 0.1)], 3);
+    vec![
+        codec::encode_mask(&c.a.dynamic),
+        codec::encode_quantized(grid.rows(), grid.cols(), &c.ego.request),
+        codec::encode_sparse_features(&sparse),
+        codec::encode_boxes(&c.a.detections),
+        codec::encode_points(&cloud, 1),
+        codec::encode_points_quantized(&cloud, 4),
+        codec::encode_descriptors(3, &[vec![1.0, 2.0, 3.0], vec![-1.0, 0.5, 0.25]]),
+    ]
+}
+
+#[test]
+fn codec_round_trips() {
+    let c = coop_scene(5);
+    let grid = c.ego.features.grid;
+    assert_eq!(codec::decode_mask(&codec::encode_mask(&c.a.dynamic)), Ok(c.a.dynamic.clone()));
+    let dense = slammot_algos::perception::BinaryMask {
+        rows: 4,
+        cols: 5,
+        cells: (0..20).map(|i| i % 3 == 0).collect(),
+    };
+    assert_eq!(codec::decode_mask(&codec::encode_mask(&dense)), Ok(dense));
+    let (rows, cols, q) = codec::decode_quantized(&codec::encode_quantized(
+        grid.rows(),
+        grid.cols(),
+        &c.ego.confidence,
+    ))
+    .unwrap_or_default();
+    assert_eq!((rows, cols), (grid.rows(), grid.cols()));
+    assert!(q.iter().zip(&c.ego.confidence).all(|(a, b)| (a - b).abs() <= 0.5 / 255.0 + 1e-6));
+    let full = codec::encode_full_features(&c.a.features);
+    assert_eq!(full.len(), 2 + 10 + grid.num_cells() * slammot_algos::perception::NUM_CHANNELS * 4);
+    assert_eq!(
+        codec::decode_features(&full, &grid).as_ref().map(|m| &m.data),
+        Ok(&c.a.features.data)
+    );
+    let sparse = c.a.features.select_cells(&c.a.dynamic.indices());
+    assert_eq!(codec::decode_features(&codec::encode_sparse_features(&sparse), &grid), Ok(sparse));
+    let boxes = codec::decode_boxes(&codec::encode_boxes(&c.a.detections)).unwrap_or_default();
+    assert_eq!(boxes.len(), c.a.detections.len());
+    for (a, b) in boxes.iter().zip(&c.a.detections) {
+        assert!((a.bbox.x_m - b.bbox.x_m).abs() < 1e-5 && (a.score - b.score).abs() < 1e-6);
+    }
+    let cloud = sweep(&Pose2::IDENTITY, &[car(8.0, 2.0, 0.1)], 3);
+    let raw = codec::encode_points(&cloud, 1);
+    assert_eq!(raw.len(), 2 + 1 + 8 + 4 + 16 * cloud.len());
+    let back = codec::decode_points(&raw).unwrap_or_default();
+    assert!(back.points.iter().zip(&cloud.points).all(|(a, b)| a.x_m == b.x_m && a.z_m == b.z_m));
+    let q = codec::decode_points(&codec::encode_points_quantized(&cloud, 1)).unwrap_or_default();
+    assert_eq!(q.len(), cloud.len());
+    assert!(q.points.iter().zip(&cloud.points).all(|(a, b)| (a.x_m - b.x_m).abs() <= 0.005 + 1e-4));
+    let d = vec![vec![0.5f32; 256]; 3];
+    assert_eq!(codec::decode_descriptors(&codec::encode_descriptors(256, &d)), Ok((256, d)));
+}
+
+#[test]
+fn sparse_masks_travel_run_length_coded() {
+    let c = coop_scene(5);
+    let bits_len = 2 + 9 + c.a.dynamic.cells.len().div_ceil(8);
+    let msg = codec::encode_mask(&c.a.dynamic);
+    assert!(msg.len() < bits_len / 10, "{} B vs bit-packed {bits_len} B", msg.len());
+    assert_eq!(msg[10], 1, "run-length flag");
+}
+
+#[test]
+fn decoders_never_panic_on_garbage() {
+    use rand::{Rng, RngCore};
+    let grid = BevGrid::square_51_2m();
+    let decode_all = |b: &[u8]| {
+        [
+            codec::decode_mask(b).is_ok(),
+            codec::decode_quantized(b).is_ok(),
+            codec::decode_features(b, &grid).is_ok(),
+            codec::decode_boxes(b).is_ok(),
+            codec::decode_points(b).is_ok(),
+            codec::decode_descriptors(b).is_ok(),
+        ]
+    };
+    let messages = sample_messages();
+    for seed in 0..200u64 {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        // Random bytes, with a valid prefix half the time.
+        let mut junk = vec![0u8; rng.gen_range(0..64)];
+        rng.fill_bytes(&mut junk);
+        if seed % 2 == 0 && junk.len() >= 2 {
+            junk[0] = codec::FORMAT_VERSION;
+            junk[1] = rng.gen_range(1..8);
+        }
+        let _ = decode_all(&junk);
+        // Truncations of valid messages always fail; bit flips must not panic.
+        let msg = &messages[seed as usize % messages.len()];
+        let cut = rng.gen_range(0..msg.len());
+        assert!(
+            decode_all(&msg[..cut]).iter().all(|ok| !ok),
+            "seed {seed}: truncated at {cut} decoded"
+        );
+        let mut flipped = msg.clone();
+        let k = rng.gen_range(0..flipped.len());
+        flipped[k] ^= 1 << rng.gen_range(0..8);
+        let _ = decode_all(&flipped);
+    }
+}
+
+#[test]
+fn front_end_is_deterministic() {
+    let a = coop_scene(9);
+    let b = coop_scene(9);
+    assert_eq!(a.ego, b.ego);
+    assert_eq!(a.a.detections, b.a.detections);
 }
