@@ -62,6 +62,11 @@ fn bench(c: &mut Criterion) {
     g.bench_function("fuse_4_agents_attention", |b| {
         b.iter(|| fuse_received(&maps[0], &received, &AttentionFusion::default()))
     });
+    g.bench_function("warp_features_1_map", |b| {
+        b.iter(|| {
+            slammot_algos::perception::fusion::warp_features(&maps[1], &maps[0].grid, &poses[1])
+        })
+    });
     g.bench_function("fuse_4_agents_max", |b| {
         b.iter(|| fuse_received(&maps[0], &received, &MaxFusion))
     });

@@ -106,11 +106,15 @@ struct Coop {
     b_pose: Pose2,
 }
 
-fn coop_scene(seed: u64) -> Coop {
+/// Building, hidden car H, shared car S.
+fn coop_boxes() -> [SceneBox; 3] {
     let building = wall(OrientedBox::new(10.0, 0.0, 0.0, 6.0, 4.0), 8.0);
-    let hidden = car(20.0, 0.5, 0.0);
-    let shared = car(5.0, 8.0, 0.0);
-    let scene = [building, hidden, shared];
+    [building, car(20.0, 0.5, 0.0), car(5.0, 8.0, 0.0)]
+}
+
+fn coop_scene(seed: u64) -> Coop {
+    let scene = coop_boxes();
+    let hidden = scene[1];
     let (a_pose, b_pose) = (Pose2::new(20.0, 12.0, -FRAC_PI_2), Pose2::new(-8.0, -2.0, 0.0));
     let det = detector();
     let ego_cloud = sweep(&Pose2::IDENTITY, &scene, seed);
@@ -179,9 +183,12 @@ fn run_policy(
                     &grid, &m, &grid, pose,
                 ))
             }
-            other => {
-                bytes += 8;
-                other
+            slammot_algos::perception::selection::Reply::MatchScore(v) => {
+                let msg = codec::encode_descriptors(1, &[vec![v as f32]]);
+                bytes += msg.len();
+                let (_, back) = codec::decode_descriptors(&msg).unwrap_or_default();
+                let v = back.first().and_then(|d| d.first()).map_or(0.0, |x| f64::from(*x));
+                slammot_algos::perception::selection::Reply::MatchScore(v)
             }
         });
         candidates.push(Candidate { id: *id, reply });
@@ -440,4 +447,68 @@ fn front_end_is_deterministic() {
     let b = coop_scene(9);
     assert_eq!(a.ego, b.ego);
     assert_eq!(a.a.detections, b.a.detections);
+}
+
+#[test]
+fn baseline_policies_run_their_protocols() {
+    use slammot_algos::perception::fusion::merge_clouds;
+    use slammot_algos::perception::selection::{
+        policy_by_name, Early, Late, PrSelected, PrSelectedParams, Where2comm,
+    };
+    let seed = 11;
+    let c = coop_scene(seed);
+    // none: nothing selected.
+    let none = policy_by_name("none").map(|p| run_policy(&c, p.as_ref()));
+    assert_eq!(none.map(|(r, b)| (r.len(), b)), Some((0, 0)));
+    // where2comm: sparse confident cells from both neighbours, no request.
+    let (w2c, w2c_bytes) = run_policy(&c, &Where2comm::default());
+    assert_eq!(w2c.len(), 2, "seed {seed}");
+    for (id, m) in &w2c {
+        let fe = if *id == 1 { &c.a } else { &c.b };
+        let sent = m.present_count();
+        assert!(sent > 0 && sent <= fe.dynamic.count(), "seed {seed}: {id} sent {sent}");
+    }
+    let iou = fused_iou(&c, &w2c, &AttentionFusion::default(), Pose2::IDENTITY);
+    assert!(iou > 0.5, "seed {seed}: where2comm IoU {iou:.3}");
+    let (_, ce_bytes) = run_policy(&c, &Ce::default());
+    assert!(ce_bytes < w2c_bytes, "seed {seed}: ce {ce_bytes} B, where2comm {w2c_bytes} B");
+    // pr-selected: only the externally chosen vehicle (B, which cannot help).
+    let pr = PrSelected { params: PrSelectedParams { selected: vec![2], ..Default::default() } };
+    let (got, _) = run_policy(&c, &pr);
+    assert_eq!(got.iter().map(|(id, _)| *id).collect::<Vec<_>>(), vec![2]);
+    assert!(fused_iou(&c, &got, &AttentionFusion::default(), Pose2::IDENTITY) < 0.1);
+    // early: neighbours' raw points merged into the ego sweep.
+    let keep = match Early::default().payload(&NeighbourView {
+        features: &c.a.features,
+        confidence: &c.a.confidence,
+        dynamic: &c.a.dynamic,
+        ego_request: None,
+    }) {
+        Payload::RawPoints { keep_every } => keep_every,
+        other => panic!("early sent {other:?}"),
+    };
+    let scene_a = codec::decode_points(&codec::encode_points(
+        &sweep(&c.a_pose, &coop_boxes(), seed + 100),
+        keep,
+    ))
+    .unwrap_or_default();
+    let ego_cloud = sweep(&Pose2::IDENTITY, &coop_boxes(), seed);
+    let merged = merge_clouds(&ego_cloud, 1.9, &[(&scene_a, c.a_pose, 1.9)]);
+    let iou = best_iou(&detector().front_end(&merged).detections, &c.hidden);
+    assert!(iou > 0.5, "seed {seed}: early fusion IoU {iou:.3}");
+    // late: neighbour boxes through the codec, fused with the ego's.
+    let min_score = match Late::default().payload(&NeighbourView {
+        features: &c.a.features,
+        confidence: &c.a.confidence,
+        dynamic: &c.a.dynamic,
+        ego_request: None,
+    }) {
+        Payload::Boxes { min_score } => min_score,
+        other => panic!("late sent {other:?}"),
+    };
+    let sent: Vec<Detection> =
+        c.a.detections.iter().filter(|d| d.score >= min_score).copied().collect();
+    let boxes = codec::decode_boxes(&codec::encode_boxes(&sent)).unwrap_or_default();
+    let fused = fuse_boxes(&c.ego.detections, &[(&boxes, c.a_pose)], &DecoderParams::default());
+    assert!(best_iou(&fused, &c.hidden) > 0.5, "seed {seed}: late fusion {fused:?}");
 }

@@ -25,7 +25,8 @@ use serde::{Deserialize, Serialize};
 pub struct AttentionParams {
     /// Softmax temperature tau: 0.1 lets a confident agent (C = 0.9 against 0) take > 99.9 %.
     pub temperature: f64,
-    /// Weight lambda of the row/column context.
+    /// Weight lambda of the row/column context: the context counts half as much as the cell's
+    /// own confidence (an a-priori choice, not tuned on any data).
     pub context_weight: f64,
     /// Half window K of the axial pooling [cells]; 8 cells = 3.2 m, about a car length.
     pub window_cells: usize,
@@ -91,23 +92,35 @@ impl FeatureFusion for AttentionFusion {
             .collect();
         let mut out = FeatureMap::empty(grid, ch);
         let tau = p.temperature.max(1e-6);
+        let mut scratch = (Vec::new(), Vec::new());
         for i in 0..out.num_cells() {
             out.present[i] = maps.iter().any(|m| m.present.get(i).copied().unwrap_or(false));
-            fuse_cell(maps, &scores, i, tau, out.cell_mut(i));
+            fuse_cell(maps, &scores, i, tau, out.cell_mut(i), &mut scratch);
         }
         out
     }
 }
 
-/// Softmax-weighted sum of the observing agents' features at cell `i`.
-fn fuse_cell(maps: &[FeatureMap], scores: &[Vec<f32>], i: usize, tau: f64, dst: &mut [f32]) {
-    let obs: Vec<usize> = (0..maps.len()).filter(|a| observes(&maps[*a], i)).collect();
+/// Softmax-weighted sum of the observing agents' features at cell `i` (`scratch` holds the
+/// observing agents and their weights between calls).
+fn fuse_cell(
+    maps: &[FeatureMap],
+    scores: &[Vec<f32>],
+    i: usize,
+    tau: f64,
+    dst: &mut [f32],
+    scratch: &mut (Vec<usize>, Vec<f64>),
+) {
+    let (obs, w) = scratch;
+    obs.clear();
+    obs.extend((0..maps.len()).filter(|a| observes(&maps[*a], i)));
     let Some(best) = obs.iter().map(|a| f64::from(scores[*a][i])).reduce(f64::max) else {
         return;
     };
-    let w: Vec<f64> = obs.iter().map(|a| ((f64::from(scores[*a][i]) - best) / tau).exp()).collect();
+    w.clear();
+    w.extend(obs.iter().map(|a| ((f64::from(scores[*a][i]) - best) / tau).exp()));
     let total: f64 = w.iter().sum();
-    for (a, wa) in obs.iter().zip(&w) {
+    for (a, wa) in obs.iter().zip(w.iter()) {
         for (d, s) in dst.iter_mut().zip(maps[*a].cell(i)) {
             *d += (wa / total) as f32 * s;
         }

@@ -10,12 +10,22 @@ use crate::perception::grid::{BevGrid, BinaryMask, FeatureMap};
 
 /// Sender cell index for every ego cell (`None` outside the sender grid).
 fn source_cells(src: &BevGrid, dst: &BevGrid, src_in_dst: &Pose2) -> Vec<Option<usize>> {
-    (0..dst.num_cells())
-        .map(|i| {
-            let p = src_in_dst.inverse_transform_point(dst.centre_of_index(i));
-            src.index_of(p[0], p[1])
-        })
-        .collect()
+    let (s, c) = src_in_dst.yaw_rad.sin_cos();
+    let (rows, cols) = (dst.rows(), dst.cols());
+    let (src_rows, src_cols) = (src.rows() as f64, src.cols() as f64);
+    let inv = 1.0 / src.cell_m;
+    let mut out = Vec::with_capacity(rows * cols);
+    for r in 0..rows {
+        let dy = dst.y_min_m + (r as f64 + 0.5) * dst.cell_m - src_in_dst.y_m;
+        for k in 0..cols {
+            let dx = dst.x_min_m + (k as f64 + 0.5) * dst.cell_m - src_in_dst.x_m;
+            let sc = ((c * dx + s * dy - src.x_min_m) * inv).floor();
+            let sr = ((-s * dx + c * dy - src.y_min_m) * inv).floor();
+            let inside = sc >= 0.0 && sr >= 0.0 && sc < src_cols && sr < src_rows;
+            out.push(inside.then(|| sr as usize * src_cols as usize + sc as usize));
+        }
+    }
+    out
 }
 
 /// Warps a feature map into `dst`. The point-centroid offsets (channels 8, 9) are re-expressed
