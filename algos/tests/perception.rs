@@ -17,7 +17,7 @@ use slammot_algos::perception::{
     decode_boxes, rotated_nms, BevDetector, BevGrid, ClassicalBevDetector, DecoderParams,
     Detection, DetectorParams, FrontEnd, PillarParams,
 };
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 fn detector() -> ClassicalBevDetector {
     let grid = BevGrid::square_51_2m();
@@ -511,4 +511,73 @@ fn baseline_policies_run_their_protocols() {
     let boxes = codec::decode_boxes(&codec::encode_boxes(&sent)).unwrap_or_default();
     let fused = fuse_boxes(&c.ego.detections, &[(&boxes, c.a_pose)], &DecoderParams::default());
     assert!(best_iou(&fused, &c.hidden) > 0.5, "seed {seed}: late fusion {fused:?}");
+}
+
+#[test]
+fn single_cars_over_many_placements() {
+    use rand::Rng;
+    // 60 seeded placements 6 to 40 m away, any heading: at least 90 % found with IoU > 0.5 and
+    // no more than 5 % of frames with a false box (stated bounds of this detector).
+    let det = detector();
+    let (mut hits, mut false_boxes, n) = (0, 0, 60);
+    let mut misses = Vec::new();
+    for seed in 0..n {
+        let mut rng = ChaCha8Rng::seed_from_u64(1000 + seed);
+        let (r, a, yaw) =
+            (rng.gen_range(6.0..40.0), rng.gen_range(-PI..PI), rng.gen_range(-PI..PI));
+        let truth = car(r * f64::cos(a), r * f64::sin(a), yaw);
+        let fe = det.front_end(&sweep(&Pose2::IDENTITY, &[truth], seed));
+        let iou = best_iou(&fe.detections, &truth.shape.bev);
+        if iou > 0.5 {
+            hits += 1;
+        } else {
+            misses.push((seed, r, yaw, iou));
+        }
+        false_boxes +=
+            usize::from(fe.detections.iter().any(|d| bev_iou(&d.bbox, &truth.shape.bev) < 0.1));
+    }
+    eprintln!("hits {hits}/{n}, frames with false boxes {false_boxes}; misses (seed, range, yaw, IoU) {misses:?}");
+    assert!(hits * 10 >= n * 9, "hits {hits}/{n}; misses (seed, range, yaw, IoU) {misses:?}");
+    assert!(false_boxes * 20 <= n as usize, "{false_boxes} frames with false boxes");
+}
+
+#[test]
+fn street_with_traffic_and_buildings() {
+    // Two lanes of cars 8 m apart between building faces 14 m to each side: the cars within
+    // 30 m that have at least 20 returns must be found (IoU > 0.5); no box may lie on a wall.
+    let mut scene: Vec<SceneBox> = (0..12)
+        .map(|k| {
+            let k = f64::from(k);
+            car(-44.0 + 8.0 * k, if (k as i32) % 2 == 0 { 4.0 } else { -3.5 }, 0.05 * k)
+        })
+        .collect();
+    let walls =
+        [OrientedBox::new(0.0, 14.0, 0.0, 80.0, 0.5), OrientedBox::new(0.0, -14.0, 0.0, 80.0, 0.5)];
+    scene.extend(walls.iter().map(|w| wall(*w, 10.0)));
+    for seed in 0..3u64 {
+        let cloud = sweep(&Pose2::IDENTITY, &scene, seed);
+        let fe = detector().front_end(&cloud);
+        for d in &fe.detections {
+            assert!(
+                walls.iter().all(|w| bev_iou(&d.bbox, w) == 0.0),
+                "seed {seed}: box on a wall {d:?}"
+            );
+        }
+        for truth in scene.iter().take(12).map(|b| b.shape.bev) {
+            let returns = cloud
+                .points
+                .iter()
+                .filter(|p| p.z_m > -1.6 && truth.contains([f64::from(p.x_m), f64::from(p.y_m)]))
+                .count();
+            let range = truth.x_m.hypot(truth.y_m);
+            let iou = best_iou(&fe.detections, &truth);
+            eprintln!(
+                "seed {seed} car ({:.0}, {:.1}) range {range:.1} returns {returns} IoU {iou:.2}",
+                truth.x_m, truth.y_m
+            );
+            if range < 30.0 && returns >= 20 {
+                assert!(iou > 0.5, "seed {seed}: car {truth:?} ({returns} returns) IoU {iou:.3}");
+            }
+        }
+    }
 }

@@ -185,3 +185,52 @@ impl SelectionPolicy for Ce {
         Payload::SparseFeatures { cells: ce_cells(nb, self.params.budget, self.params.max_cells) }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::perception::{BevGrid, BinaryMask};
+
+    fn mask(grid: &BevGrid, cells: impl Iterator<Item = usize>) -> BinaryMask {
+        let mut m = BinaryMask::new(grid.rows(), grid.cols());
+        for i in cells {
+            m.cells[i] = true;
+        }
+        m
+    }
+
+    #[test]
+    fn ce_f1_picks_only_neighbours_that_add_objects() {
+        let grid = BevGrid::square_51_2m();
+        let ego_d = mask(&grid, 0..40);
+        let (conf, req) = (vec![0.0; grid.num_cells()], vec![1.0; grid.num_cells()]);
+        let ego = EgoView { grid: &grid, confidence: &conf, dynamic: &ego_d, request: &req };
+        let cand = |id, m: BinaryMask| Candidate { id, reply: Some(Reply::DynamicMask(m)) };
+        let candidates = [
+            cand(1, mask(&grid, 0..40)),                   // same objects: IoU 1
+            cand(2, mask(&grid, (0..40).chain(500..540))), // adds 40 cells: IoU 0.5
+            cand(3, mask(&grid, 0..10)),                   // sees less: 1 - IoU = 0.75, nothing new
+            cand(4, mask(&grid, 0..0)),                    // sees nothing
+            Candidate { id: 5, reply: None },              // no reply
+        ];
+        assert_eq!(Ce::default().select(&ego, &candidates), vec![2]);
+        let strict = Ce { params: CeParams { min_complementarity: 0.6, ..Default::default() } };
+        assert!(strict.select(&ego, &candidates).is_empty());
+    }
+
+    #[test]
+    fn who2com_takes_the_best_when2com_the_threshold() {
+        let grid = BevGrid::square_51_2m();
+        let d = BinaryMask::new(grid.rows(), grid.cols());
+        let ego = EgoView { grid: &grid, confidence: &[], dynamic: &d, request: &[] };
+        let c: Vec<Candidate> = [0.1, 0.7, 0.4]
+            .iter()
+            .enumerate()
+            .map(|(i, s)| Candidate { id: i as u32, reply: Some(Reply::MatchScore(*s)) })
+            .collect();
+        assert_eq!(Who2com::default().select(&ego, &c), vec![1]);
+        assert_eq!(When2com::default().select(&ego, &c), vec![1, 2]);
+        let two = Who2com { params: Who2comParams { budget: 2.0 } };
+        assert_eq!(two.select(&ego, &c), vec![1, 2]);
+    }
+}
