@@ -81,8 +81,7 @@ impl FrameWindow {
         }
     }
 
-    /// Frames currently held (for tests of the pruning).
-    #[cfg(test)]
+    /// Frames currently held.
     pub fn len(&self) -> usize {
         self.frames.len()
     }

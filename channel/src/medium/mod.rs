@@ -209,6 +209,11 @@ impl Medium {
         self.nodes.get(node as usize).map_or(0, NodeMac::queued_frames)
     }
 
+    /// Frames held in the overlap window (finished frames are pruned; a diagnostic).
+    pub fn frames_in_window(&self) -> usize {
+        self.window.len()
+    }
+
     /// Number of nodes.
     pub fn n_nodes(&self) -> usize {
         self.n_nodes
