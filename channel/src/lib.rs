@@ -33,10 +33,11 @@ pub mod stats;
 pub mod types;
 
 pub use config::{ChannelConfig, ConfigError};
-pub use link_budget::{format_link_budget_csv, format_link_budget_table, link_budget, LinkBudgetRow};
+pub use link_budget::{
+    format_link_budget_csv, format_link_budget_table, link_budget, LinkBudgetRow,
+};
 pub use medium::Medium;
 pub use stats::{ChannelStats, Counters};
 pub use types::{
-    AccessCategory, ChannelEvent, Destination, DropReason, Geometry, MessageId, NodeId,
-    Obstruction,
+    AccessCategory, ChannelEvent, Destination, DropReason, Geometry, MessageId, NodeId, Obstruction,
 };

@@ -43,8 +43,7 @@ pub fn link_budget(config: &ChannelConfig, distances_m: &[f64]) -> Vec<LinkBudge
     let payload = config.mac.max_payload_bytes;
     let mpdu = payload + config.mac.mpdu_overhead_bytes;
     let ac = AccessCategory::BestEffort;
-    let cycle_s =
-        (aifs_ns(ac) as f64 + mean_backoff_ns(ac) + mcs.airtime_ns(mpdu) as f64) * 1e-9;
+    let cycle_s = (aifs_ns(ac) as f64 + mean_backoff_ns(ac) + mcs.airtime_ns(mpdu) as f64) * 1e-9;
     let h = a.antenna_height_m;
     let mut rows = Vec::with_capacity(3 * distances_m.len());
     for &d in distances_m {

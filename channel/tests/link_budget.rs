@@ -1,7 +1,7 @@
 //! Link budget rows and formatting.
 
-use slammot_channel::{format_link_budget_csv, format_link_budget_table, link_budget};
 use slammot_channel::ChannelConfig;
+use slammot_channel::{format_link_budget_csv, format_link_budget_table, link_budget};
 
 /// Default config (urban, 5.9 GHz, 23 dBm, 2 x 3 dBi, NF 9 dB, 10 MHz -> noise -95 dBm):
 /// LOS at 100 m: PL = 38.77 + 33.4 + 18.2 log10(5.9) = 86.20 dB, SNR = 29 - 86.20 + 95

@@ -150,9 +150,9 @@ fn fault_wrappers_act() {
     events.extend(m.advance(1_000_000_000, &geom));
     assert!(dropped_with(&events, DropReason::Blackout) >= 18, "10 messages x 2 receivers");
     assert!(dropped_with(&events, DropReason::NodeDown) >= 9, "node 2 down for 10 messages");
-    let corrupted = events.iter().filter(|e| {
-        matches!(e, ChannelEvent::Delivered { payload, .. } if payload.iter().any(|&b| b != 0))
-    });
+    let corrupted = events.iter().filter(
+        |e| matches!(e, ChannelEvent::Delivered { payload, .. } if payload.iter().any(|&b| b != 0)),
+    );
     let n = corrupted.count() as u64;
     assert!(n > 0, "seed 8: no corrupted copy");
     assert_eq!(n, m.stats().corrupted_messages, "corrupted copies are counted");

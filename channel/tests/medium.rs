@@ -48,7 +48,7 @@ fn collisions_grow_with_senders() {
         let mut frames = 0;
         let mut collided = 0;
         for s in &senders {
-            if let Some(c) = m.stats().links.get(&(*s, listener)) {
+            if let Some(c) = m.stats().link(*s, listener) {
                 frames += c.frames_sent;
                 collided += c.frame_drops_of(DropReason::Collision);
             }
@@ -138,4 +138,86 @@ fn half_duplex_is_counted() {
     let _ = run_saturated(&mut m, &geom, &senders, 300, 200_000_000);
     let hd = m.stats().overall.frame_drops_of(DropReason::HalfDuplex);
     assert!(hd > 0, "seed 9: no half-duplex losses among 20 saturated senders");
+}
+
+/// Raw LiDAR sharing: 5 CAVs offer 1 MB every 100 ms (about 750 segments each). A megabyte
+/// needs about 1.6 s of airtime, so with a 100 ms deadline nothing arrives whole; every
+/// message is accounted for and the channel stays near saturation (seed 13).
+#[test]
+fn megabyte_point_clouds_do_not_fit() {
+    let mut cfg = quiet_config();
+    cfg.budget.deadline_ms = Some(100.0);
+    let geom = circle(5, 20.0);
+    let Ok(mut m) = Medium::new(&cfg, 5, seed(13)) else { panic!("config") };
+    let cloud = Arc::new(vec![7u8; 1_000_000]);
+    let mut events = Vec::new();
+    for k in 0..10u64 {
+        let t = k * 100_000_000;
+        for src in 0..5 {
+            m.send(
+                t,
+                src,
+                Destination::Broadcast,
+                Arc::clone(&cloud),
+                AccessCategory::BestEffort,
+                9,
+            );
+        }
+        events.extend(m.advance(t, &geom));
+    }
+    events.extend(m.advance(2_000_000_000, &geom));
+    let deadline = dropped_with(&events, DropReason::Deadline);
+    let delivered = events.iter().filter(|e| matches!(e, ChannelEvent::Delivered { .. })).count();
+    eprintln!(
+        "lidar: {deadline} deadline drops, {delivered} delivered, busy {:.3}",
+        m.stats().air_busy_ratio()
+    );
+    assert_eq!(deadline, 50, "seed 13: every 1 MB message misses its deadline");
+    assert_eq!(delivered, 0);
+    assert!(m.stats().air_busy_ratio() > 0.4, "seed 13: channel should have been busy");
+}
+
+/// Statistics CSVs: header, one row per link with traffic, fixed precision.
+#[test]
+fn stats_csv_writers() {
+    let cfg = quiet_config();
+    let geom = circle(3, 10.0);
+    let Ok(mut m) = Medium::new(&cfg, 3, seed(14)) else { panic!("config") };
+    for k in 0..20u64 {
+        let t = k * 5_000_000;
+        m.send(
+            t,
+            (k % 3) as u32,
+            Destination::Broadcast,
+            Arc::new(vec![0; 300]),
+            AccessCategory::Video,
+            k % 2,
+        );
+        let _ = m.advance(t, &geom);
+    }
+    let _ = m.advance(1_000_000_000, &geom);
+    let mut links = Vec::new();
+    let mut overall = Vec::new();
+    if slammot_channel::stats::write_links_csv(m.stats(), &mut links).is_err()
+        || slammot_channel::stats::write_overall_csv(m.stats(), &mut overall).is_err()
+    {
+        panic!("writing to a Vec failed");
+    }
+    let links = String::from_utf8_lossy(&links).to_string();
+    let overall = String::from_utf8_lossy(&overall).to_string();
+    assert!(links.starts_with("src,receiver,bytes_offered"), "{links}");
+    assert_eq!(links.lines().count(), 1 + 6, "{links}");
+    assert_eq!(overall.lines().count(), 1 + 1 + 2, "{overall}");
+    let row = overall.lines().nth(1).unwrap_or_default();
+    assert!(row.starts_with("overall,6000,12000,20,40,20,40,"), "{row}");
+    let p50 = row.split(',').nth(7).unwrap_or_default();
+    assert_eq!(p50.split('.').nth(1).map(str::len), Some(3), "3 decimals: {p50}");
+    let c = m.stats().overall.latency_percentile_ms(0.5).unwrap_or(0.0);
+    assert!(c > 0.3 && c < 1.0, "p50 latency {c} ms for a 300 B frame");
+}
+
+#[test]
+fn medium_is_send() {
+    fn assert_send<T: Send>() {}
+    assert_send::<Medium>();
 }

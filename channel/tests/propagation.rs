@@ -8,7 +8,7 @@ use slammot_channel::config::Scenario;
 use slammot_channel::propagation::blockage::{blockage_mean_std_db, sample_blockage_db};
 use slammot_channel::propagation::los::los_probability;
 use slammot_channel::propagation::{
-    CorrelatedShadowing, LinkState, PathLossModel, Tr37885PathLoss, Tr37885Params,
+    CorrelatedShadowing, LinkState, PathLossModel, Tr37885Params, Tr37885PathLoss,
 };
 
 fn model(scenario: Scenario) -> Tr37885PathLoss {

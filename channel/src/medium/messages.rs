@@ -6,8 +6,8 @@ use crate::config::ChannelConfig;
 use crate::faults::{corrupt_copy, BitFlip};
 use crate::mac::segment_sizes;
 use crate::stats::{bump, Scope};
-use crate::types::{AccessCategory, ChannelEvent, Destination, DropReason, Geometry, MessageId};
 use crate::types::NodeId;
+use crate::types::{AccessCategory, ChannelEvent, Destination, DropReason, Geometry, MessageId};
 use std::sync::Arc;
 
 /// What one receiver got of a message so far.
@@ -94,9 +94,10 @@ impl Medium {
         });
         if (rec.src as usize) < self.n_nodes {
             for r in rec.receivers(self.n_nodes) {
-                let link = self.stats.links.entry((rec.src, r)).or_default();
-                link.messages_offered += 1;
-                link.bytes_offered += bytes;
+                if let Some(link) = self.stats.link_mut(rec.src, r) {
+                    link.messages_offered += 1;
+                    link.bytes_offered += bytes;
+                }
             }
         }
     }

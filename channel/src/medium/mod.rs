@@ -69,7 +69,10 @@ pub struct Medium {
     window: FrameWindow,
     links: Vec<Option<LinkMemory>>,
     radio: Radio,
-    faults: Vec<Box<dyn FrameFault + Send + Sync>>,
+    /// Fault stages applied before the radio verdict (blackouts, dropout).
+    faults_pre: Vec<Box<dyn FrameFault + Send + Sync>>,
+    /// Fault stages applied to frames the radio decoded (burst loss).
+    faults_post: Vec<Box<dyn FrameFault + Send + Sync>>,
     dropouts: Dropouts,
     buckets: Vec<Option<TokenBucket>>,
     rng_mac: Vec<ChaCha8Rng>,
@@ -83,7 +86,11 @@ pub struct Medium {
 
 impl Medium {
     /// A medium for nodes `0..n_nodes`, all randomness drawn from streams of `seed`.
-    pub fn new(config: &ChannelConfig, n_nodes: usize, seed: [u8; 32]) -> Result<Self, ConfigError> {
+    pub fn new(
+        config: &ChannelConfig,
+        n_nodes: usize,
+        seed: [u8; 32],
+    ) -> Result<Self, ConfigError> {
         config.validate()?;
         let mcs = Mcs::from_index(config.phy.mcs)
             .ok_or_else(|| ConfigError::new("phy.mcs", "must be 0..=7"))?;
@@ -99,16 +106,17 @@ impl Medium {
             cs_mw: phy::dbm_to_mw(config.mac.carrier_sense_dbm),
             cca_delay_ns: (config.mac.cca_delay_us * 1e3).round() as u64,
         };
-        let mut faults: Vec<Box<dyn FrameFault + Send + Sync>> = Vec::new();
+        let mut faults_pre: Vec<Box<dyn FrameFault + Send + Sync>> = Vec::new();
         if !config.faults.blackouts_s.is_empty() {
-            faults.push(Box::new(Blackouts::new(&config.faults.blackouts_s)));
+            faults_pre.push(Box::new(Blackouts::new(&config.faults.blackouts_s)));
         }
         let dropouts = Dropouts::new(&config.faults.node_dropouts, n_nodes);
         if !config.faults.node_dropouts.is_empty() {
-            faults.push(Box::new(dropouts.clone()));
+            faults_pre.push(Box::new(dropouts.clone()));
         }
+        let mut faults_post: Vec<Box<dyn FrameFault + Send + Sync>> = Vec::new();
         if let Some(ge) = &config.faults.burst_loss {
-            faults.push(Box::new(GilbertElliott::new(ge.clone(), n_nodes)));
+            faults_post.push(Box::new(GilbertElliott::new(ge.clone(), n_nodes)));
         }
         let bucket = config.budget.rate_bytes_per_s.map(|rate| TokenBucketParams {
             rate_bytes_per_s: rate,
@@ -126,7 +134,8 @@ impl Medium {
             window: FrameWindow::default(),
             links: vec![None; n_nodes * n_nodes.saturating_sub(1) / 2],
             radio,
-            faults,
+            faults_pre,
+            faults_post,
             dropouts,
             buckets: (0..n_nodes).map(|_| bucket.clone().map(TokenBucket::new)).collect(),
             rng_mac: ids.clone().map(|i| stream(seed, Purpose::Mac, i)).collect(),
@@ -238,4 +247,3 @@ impl Medium {
         hi * (hi - 1) / 2 + lo
     }
 }
-

@@ -4,7 +4,7 @@
 
 use super::frames::{max_interference_mw, Frame, FrameKind};
 use super::{Medium, Radio};
-use crate::faults::{draw_corruption, BitFlip, FrameView};
+use crate::faults::{draw_corruption, BitFlip, FrameFault, FrameView};
 use crate::mac::segment::segment_offset;
 use crate::phy::mw_to_dbm;
 use crate::stats::{bump, Scope};
@@ -38,15 +38,16 @@ impl Medium {
         for &r in &receivers {
             let ri = r as usize;
             let rng = &mut self.rng_rx[ri];
-            let mut v = judge(&self.radio, f, &others, ri, rng);
+            let view = FrameView { src, receiver: r, start_ns: f.start_ns, end_ns: f.end_ns };
+            let mut v: Verdict = f.gate[ri].map_or(Ok(None), Err);
             if v.is_ok() {
-                let view = FrameView { src, receiver: r, start_ns: f.start_ns, end_ns: f.end_ns };
-                for fault in self.faults.iter_mut() {
-                    if let Err(reason) = fault.apply(&view, rng) {
-                        v = Err(reason);
-                        break;
-                    }
-                }
+                v = apply_faults(&mut self.faults_pre, &view, rng);
+            }
+            if v.is_ok() {
+                v = judge(&self.radio, f, &others, ri, rng);
+            }
+            if v.is_ok() {
+                v = apply_faults(&mut self.faults_post, &view, rng);
             }
             if v.is_ok() {
                 let p = self.cfg.faults.corruption_probability;
@@ -103,11 +104,20 @@ impl Medium {
     }
 }
 
-/// Radio verdict: gate, half duplex, SINR / PER.
-fn judge(radio: &Radio, f: &Frame, others: &[&Frame], r: usize, rng: &mut ChaCha8Rng) -> Verdict {
-    if let Some(reason) = f.gate[r] {
-        return Err(reason);
+/// Runs fault stages in order; the first failure wins.
+fn apply_faults(
+    stages: &mut [Box<dyn FrameFault + Send + Sync>],
+    view: &FrameView,
+    rng: &mut ChaCha8Rng,
+) -> Verdict {
+    for stage in stages {
+        stage.apply(view, rng)?;
     }
+    Ok(None)
+}
+
+/// Radio verdict: half duplex, SINR / PER.
+fn judge(radio: &Radio, f: &Frame, others: &[&Frame], r: usize, rng: &mut ChaCha8Rng) -> Verdict {
     if others.iter().any(|g| g.src as usize == r) {
         return Err(DropReason::HalfDuplex);
     }

@@ -103,7 +103,8 @@ impl Medium {
         let receivers = rec.receivers(self.n_nodes);
         let mpdu = qf.payload_bytes + self.cfg.mac.mpdu_overhead_bytes;
         let air = self.radio.mcs.airtime_ns(mpdu);
-        let kind = FrameKind::Data { msg: qf.msg, seg: qf.seg, dst, payload_bytes: qf.payload_bytes };
+        let kind =
+            FrameKind::Data { msg: qf.msg, seg: qf.seg, dst, payload_bytes: qf.payload_bytes };
         let Some(frame) = self.build_frame(node, kind, now, air, mpdu, geom) else {
             self.sender_drop(qf.msg, DropReason::NodeDown, now);
             self.start_contention(node, now);
@@ -111,7 +112,9 @@ impl Medium {
         };
         self.stats.update_global(tag, |c| c.frames_sent += 1);
         for r in receivers {
-            self.stats.links.entry((src, r)).or_default().frames_sent += 1;
+            if let Some(c) = self.stats.link_mut(src, r) {
+                c.frames_sent += 1;
+            }
         }
         let nm = &mut self.nodes[node];
         nm.in_flight = Some(qf);

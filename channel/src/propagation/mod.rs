@@ -8,7 +8,7 @@ pub mod range;
 pub mod shadowing;
 
 pub use los::{GeometryLos, LosDecision, LosMemory, ProbabilityLos, ProbabilityLosParams};
-pub use pathloss::{LinkState, PathLossModel, Tr37885PathLoss, Tr37885Params};
+pub use pathloss::{LinkState, PathLossModel, Tr37885Params, Tr37885PathLoss};
 pub use range::{HardRangeGate, RangeGate, RangeGateParams};
 pub use shadowing::{CorrelatedShadowing, ShadowMemory, ShadowingParams};
 

@@ -54,7 +54,7 @@ fn row(c: &Counters) -> String {
 /// One row per directed link: `src,receiver,...`.
 pub fn write_links_csv(stats: &ChannelStats, w: &mut dyn Write) -> io::Result<()> {
     writeln!(w, "{}", header("src,receiver"))?;
-    for ((src, rx), c) in &stats.links {
+    for ((src, rx), c) in stats.links() {
         writeln!(w, "{src},{rx},{}", row(c))?;
     }
     Ok(())

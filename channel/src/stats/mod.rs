@@ -79,8 +79,8 @@ pub fn percentile_ns(samples: &[u64], q: f64) -> Option<u64> {
 pub struct ChannelStats {
     /// Whole medium.
     pub overall: Counters,
-    /// Per directed link `(src, receiver)`.
-    pub links: BTreeMap<(NodeId, NodeId), Counters>,
+    /// Per directed link `(src, receiver)`: read with [`ChannelStats::link`] / `links`.
+    links: LinkTable,
     /// Per caller tag.
     pub tags: BTreeMap<u64, Counters>,
     /// Time with at least one frame (data or ACK) on the air anywhere [ns].
@@ -104,7 +104,36 @@ pub(crate) struct Scope {
 
 impl ChannelStats {
     pub(crate) fn new(n_nodes: usize) -> Self {
-        Self { sensed_busy_ns: vec![0; n_nodes], ..Self::default() }
+        let links = LinkTable {
+            n_nodes,
+            cells: vec![Counters::default(); n_nodes * n_nodes],
+            touched: vec![false; n_nodes * n_nodes],
+        };
+        Self { sensed_busy_ns: vec![0; n_nodes], links, ..Self::default() }
+    }
+
+    /// Counters of the directed link `src -> receiver`, `None` when it saw no traffic.
+    pub fn link(&self, src: NodeId, receiver: NodeId) -> Option<&Counters> {
+        let i = self.links.index(src, receiver)?;
+        self.links.touched[i].then(|| &self.links.cells[i])
+    }
+
+    /// Links that saw traffic, ordered by `(src, receiver)`.
+    pub fn links(&self) -> impl Iterator<Item = ((NodeId, NodeId), &Counters)> + '_ {
+        let n = self.links.n_nodes;
+        self.links
+            .cells
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| self.links.touched[*i])
+            .map(move |(i, c)| (((i / n) as NodeId, (i % n) as NodeId), c))
+    }
+
+    /// Mutable counters of a link (created on first use).
+    pub(crate) fn link_mut(&mut self, src: NodeId, receiver: NodeId) -> Option<&mut Counters> {
+        let i = self.links.index(src, receiver)?;
+        self.links.touched[i] = true;
+        self.links.cells.get_mut(i)
     }
 
     /// Channel busy ratio sensed by `node` (busy time over elapsed time).
@@ -128,7 +157,9 @@ impl ChannelStats {
 
     /// Applies `f` to the link, tag and (if `overall`) overall counters of a scope.
     pub(crate) fn update(&mut self, s: &Scope, overall: bool, f: impl Fn(&mut Counters)) {
-        f(self.links.entry((s.src, s.receiver)).or_default());
+        if let Some(c) = self.link_mut(s.src, s.receiver) {
+            f(c);
+        }
         f(self.tags.entry(s.tag).or_default());
         if overall {
             f(&mut self.overall);
@@ -139,6 +170,21 @@ impl ChannelStats {
     pub(crate) fn update_global(&mut self, tag: u64, f: impl Fn(&mut Counters)) {
         f(self.tags.entry(tag).or_default());
         f(&mut self.overall);
+    }
+}
+
+/// Dense per-link counters (`n_nodes^2` cells, about 120 B each): constant-time updates.
+#[derive(Debug, Clone, Default, PartialEq)]
+struct LinkTable {
+    n_nodes: usize,
+    cells: Vec<Counters>,
+    touched: Vec<bool>,
+}
+
+impl LinkTable {
+    fn index(&self, src: NodeId, receiver: NodeId) -> Option<usize> {
+        let (s, r) = (src as usize, receiver as usize);
+        (s < self.n_nodes && r < self.n_nodes).then_some(s * self.n_nodes + r)
     }
 }
 

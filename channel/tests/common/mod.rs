@@ -2,8 +2,8 @@
 #![allow(dead_code)]
 
 use slammot_channel::{
-    AccessCategory, ChannelConfig, ChannelEvent, Destination, DropReason, Geometry, Medium,
-    NodeId, Obstruction,
+    AccessCategory, ChannelConfig, ChannelEvent, Destination, DropReason, Geometry, Medium, NodeId,
+    Obstruction,
 };
 use std::sync::Arc;
 
