@@ -38,7 +38,7 @@ pub fn link_budget(config: &ChannelConfig, distances_m: &[f64]) -> Vec<LinkBudge
     let mcs = Mcs::from_index(config.phy.mcs).or(Mcs::from_index(2));
     let Some(mcs) = mcs else { return Vec::new() };
     let error = phy::error_model_from_config(config);
-    let a = &config.antenna;
+    let a = &config.antennas;
     let noise_dbm = phy::noise_dbm(a.bandwidth_mhz, a.noise_figure_db);
     let payload = config.mac.max_payload_bytes;
     let mpdu = payload + config.mac.mpdu_overhead_bytes;

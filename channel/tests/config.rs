@@ -38,7 +38,7 @@ scenario = "highway"
 carrier_ghz = 5.9
 shadowing = false
 los_mode = "probability"
-[antenna]
+[antennas]
 tx_power_dbm = 20.0
 [phy]
 mcs = 3
@@ -78,7 +78,7 @@ fn bad_values_name_their_key() {
     assert_eq!(key_of("[faults]\ncorruption_probability = 2.0"), "faults.corruption_probability");
     assert_eq!(key_of("[faults]\nblackouts_s = [[3.0, 1.0]]"), "faults.blackouts_s[0]");
     assert_eq!(key_of("[mac]\nmax_payload_bytes = 5000"), "mac.max_payload_bytes");
-    assert_eq!(key_of("[antenna]\nbandwidth_mhz = -10.0"), "antenna.bandwidth_mhz");
+    assert_eq!(key_of("[antennas]\nbandwidth_mhz = -10.0"), "antennas.bandwidth_mhz");
     let msg = match parse("[budget]\nrate_bytes_per_s = -5.0").map(|c| c.validate()) {
         Ok(Err(e)) => e.to_string(),
         other => panic!("expected an error, got {other:?}"),

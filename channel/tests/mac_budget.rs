@@ -186,3 +186,27 @@ fn burst_loss_comes_in_bursts() {
     assert!((frac - 0.5).abs() < 0.125, "seed 10: loss fraction {frac}");
     assert!((mean_run - 10.0).abs() < 2.5, "seed 10: mean loss run {mean_run}");
 }
+
+/// Obstruction from the geometry decides the state: at 250 m without the range gate a LOS
+/// link delivers every beacon, a building on the line (NLOS, SNR about 0 dB) loses every one
+/// with `per` (seed 16, 50 beacons each).
+#[test]
+fn geometry_obstruction_sets_the_state() {
+    let mut cfg = quiet_config();
+    cfg.hard_range_gate = false;
+    let mut results = Vec::new();
+    for obstruction in [Obstruction::Los, Obstruction::NlosBuilding] {
+        let geom =
+            StaticGeometry { positions: vec![[0.0, 0.0, 1.6], [250.0, 0.0, 1.6]], obstruction };
+        let Ok(mut m) = Medium::new(&cfg, 2, seed(16)) else { panic!("config") };
+        let mut events = Vec::new();
+        for k in 0..50u64 {
+            let t = k * 10_000_000;
+            m.send(t, 0, Destination::Broadcast, Arc::new(vec![0; 300]), AccessCategory::Video, 0);
+            events.extend(m.advance(t, &geom));
+        }
+        events.extend(m.advance(1_000_000_000, &geom));
+        results.push((delivered_to(&events, 1), dropped_with(&events, DropReason::Per)));
+    }
+    assert_eq!(results, vec![(50, 0), (0, 50)], "seed 16: (delivered, per) for LOS, NLOS");
+}

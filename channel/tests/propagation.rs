@@ -117,3 +117,30 @@ fn los_probability_formulas() {
     assert!((far - 0.44).abs() < 1e-9, "highway 575 m: {far}");
     assert_eq!(los_probability(Scenario::Highway, 2000.0), 0.0);
 }
+
+/// Probability mode: the LOS fraction of fresh links at 100 m (urban) matches
+/// `1.05 exp(-1.14)` within 0.015 (20 000 links, seed 15); a state is kept while the distance
+/// moves less than the redraw distance, and buildings always give NLOS.
+#[test]
+fn probability_los_mode() {
+    use slammot_channel::propagation::{LosDecision, ProbabilityLos};
+    use slammot_channel::Obstruction;
+    let model = ProbabilityLos::default();
+    let mut rng = ChaCha8Rng::seed_from_u64(15);
+    let n = 20_000;
+    let mut los = 0;
+    for _ in 0..n {
+        let m = model.decide(Obstruction::Los, 100.0, None, &mut rng);
+        if m.state == LinkState::Los {
+            los += 1;
+        }
+        let kept = model.decide(Obstruction::Los, 105.0, Some(&m), &mut rng);
+        assert_eq!(kept, m, "seed 15: state redrawn within the redraw distance");
+        let b = model.decide(Obstruction::NlosBuilding, 100.0, Some(&m), &mut rng);
+        assert_eq!(b.state, LinkState::Nlos);
+    }
+    let frac = los as f64 / n as f64;
+    let want = los_probability(Scenario::Urban, 100.0);
+    eprintln!("probability LOS at 100 m: {frac:.4} (TR {want:.4})");
+    assert!((frac - want).abs() < 0.015, "seed 15: LOS fraction {frac} vs {want}");
+}

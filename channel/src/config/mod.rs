@@ -28,7 +28,7 @@ pub struct ChannelConfig {
     /// Path loss, shadowing and LOS decision.
     pub propagation: PropagationConfig,
     /// Transmit power, antennas and receiver noise.
-    pub antenna: AntennaConfig,
+    pub antennas: AntennaConfig,
     /// Modulation and coding, error model.
     pub phy: PhyConfig,
     /// Segmentation, carrier sense, EDCA, retries.
@@ -48,7 +48,7 @@ impl Default for ChannelConfig {
             range_m: 70.0,
             hard_range_gate: true,
             propagation: PropagationConfig::default(),
-            antenna: AntennaConfig::default(),
+            antennas: AntennaConfig::default(),
             phy: PhyConfig::default(),
             mac: MacConfig::default(),
             budget: BudgetConfig::default(),

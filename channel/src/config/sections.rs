@@ -104,7 +104,7 @@ impl Default for PropagationConfig {
     }
 }
 
-/// `[channel.antenna]`: link budget of every node.
+/// `[channel.antennas]`: link budget of every node.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AntennaConfig {

@@ -74,12 +74,12 @@ pub(super) fn validate(c: &ChannelConfig) -> Result<(), ConfigError> {
         ));
     }
     positive("propagation.los_redraw_distance_m", p.los_redraw_distance_m)?;
-    let a = &c.antenna;
-    finite("antenna.tx_power_dbm", a.tx_power_dbm)?;
-    finite("antenna.antenna_gain_dbi", a.antenna_gain_dbi)?;
-    positive("antenna.antenna_height_m", a.antenna_height_m)?;
-    non_negative("antenna.noise_figure_db", a.noise_figure_db)?;
-    positive("antenna.bandwidth_mhz", a.bandwidth_mhz)?;
+    let a = &c.antennas;
+    finite("antennas.tx_power_dbm", a.tx_power_dbm)?;
+    finite("antennas.antenna_gain_dbi", a.antenna_gain_dbi)?;
+    positive("antennas.antenna_height_m", a.antenna_height_m)?;
+    non_negative("antennas.noise_figure_db", a.noise_figure_db)?;
+    positive("antennas.bandwidth_mhz", a.bandwidth_mhz)?;
     if c.phy.mcs > 7 {
         return Err(ConfigError::new(
             "phy.mcs",

@@ -40,6 +40,9 @@ use rand_chacha::ChaCha8Rng;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
+/// Largest number of nodes of a medium (per-link state and statistics are dense, O(n^2)).
+pub const MAX_NODES: usize = 1024;
+
 /// Links whose LOS received power is this far below the noise floor are treated as silent
 /// (no obstruction query, zero power) [dB].
 const NEGLIGIBLE_BELOW_NOISE_DB: f64 = 30.0;
@@ -92,9 +95,13 @@ impl Medium {
         seed: [u8; 32],
     ) -> Result<Self, ConfigError> {
         config.validate()?;
+        if n_nodes > MAX_NODES {
+            let msg = format!("a medium holds at most {MAX_NODES} nodes, got {n_nodes}");
+            return Err(ConfigError::new("n_nodes", msg));
+        }
         let mcs = Mcs::from_index(config.phy.mcs)
             .ok_or_else(|| ConfigError::new("phy.mcs", "must be 0..=7"))?;
-        let a = &config.antenna;
+        let a = &config.antennas;
         let noise_dbm = phy::noise_dbm(a.bandwidth_mhz, a.noise_figure_db);
         let radio = Radio {
             prop: Propagation::from_config(config),

@@ -70,7 +70,7 @@ impl Propagation {
             shadowing: CorrelatedShadowing {
                 params: ShadowingParams { enabled: p.shadowing, ..ShadowingParams::default() },
             },
-            antenna_height_m: c.antenna.antenna_height_m,
+            antenna_height_m: c.antennas.antenna_height_m,
         }
     }
 
