@@ -20,6 +20,28 @@
 //!
 //! Determinism: events are ordered by `(time, seq)`; randomness comes only from ChaCha8 streams
 //! derived from the seed per (purpose, node); no map iteration order reaches results.
+//!
+//! Use: build a [`Medium`] from a validated [`ChannelConfig`], call [`Medium::send`] when a
+//! vehicle offers a message, wake up at [`Medium::next_wakeup_ns`] and call
+//! [`Medium::advance`] (call `advance(now)` before `send(now)`: `send` never looks back).
+//!
+//! # Simplifications (named for what they are)
+//! - EDCA: one backoff entity per node serving its four queues with strict priority, instead
+//!   of four internally contending entities; every frame draws a fresh backoff in `0..=CW`
+//!   (no immediate access after an idle AIFS).
+//! - Carrier sense is per frame: a node defers while any single frame it receives is at or
+//!   above `carrier_sense_dbm` (no energy sum); sensing starts `cca_delay_us` after the frame.
+//! - No receiver lock or preamble capture: each frame is decided on its own minimum SINR over
+//!   its airtime (the largest instantaneous sum of overlapping powers), so of two overlapping
+//!   frames at most the much stronger one survives.
+//! - ACKs occupy the medium and interfere, but the unicast sender always receives them.
+//! - Link geometry (positions, obstruction, LOS state, shadowing) is evaluated once per frame at
+//!   its start; propagation delay is only added to the delivery time.
+//! - Links whose LOS power is 30 dB below the noise floor are treated as silent.
+//! - Vehicle-blockage loss is drawn when a link enters NLOSv and kept while it stays there.
+//! - The byte budget polices (drops at `send`) instead of shaping; the deadline applies until
+//!   the message's last segment first goes on the air.
+//! - Only the 802.11p MAC; C-V2X / NR sidelink mode 2 is not modelled.
 
 pub mod config;
 pub mod faults;

@@ -202,7 +202,8 @@ impl Medium {
     }
 
     /// Processes internal events with time `<= until_ns` in `(time, seq)` order and returns the
-    /// outcomes decided, sorted by time (stable).
+    /// outcomes decided, sorted by time (stable). A delivery's `t_ns` includes the propagation
+    /// delay, so it may exceed `until_ns` by up to a few microseconds.
     pub fn advance(&mut self, until_ns: u64, geom: &dyn Geometry) -> Vec<ChannelEvent> {
         while let Some((t, ev)) = self.queue.pop_until(until_ns) {
             self.now_ns = self.now_ns.max(t);
