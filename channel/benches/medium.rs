@@ -78,8 +78,19 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-/// Least-squares slope of ln(cost per delivered frame) against ln(n).
+/// Least-squares slope of `ys` against `xs`.
+fn slope(pts: &[(f64, f64)]) -> f64 {
+    let k = pts.len() as f64;
+    let mx = pts.iter().map(|p| p.0).sum::<f64>() / k;
+    let my = pts.iter().map(|p| p.1).sum::<f64>() / k;
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    sxy / sxx
+}
+
+/// Exponents of the cost per delivered and per sent frame against the vehicle count.
 fn exponent() {
+    let mut sent_pts = Vec::new();
     let mut pts = Vec::new();
     for n in SIZES {
         let reps = if n >= 200 { 3 } else { 10 };
@@ -100,13 +111,10 @@ fn exponent() {
             sent as f64 / secs
         );
         pts.push(((n as f64).ln(), per_frame_us.ln()));
+        sent_pts.push(((n as f64).ln(), (secs / sent.max(1) as f64).ln()));
     }
-    let k = pts.len() as f64;
-    let mx = pts.iter().map(|p| p.0).sum::<f64>() / k;
-    let my = pts.iter().map(|p| p.1).sum::<f64>() / k;
-    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    println!("cost per delivered frame ~ n^{:.2} (n = 10, 50, 200)", sxy / sxx);
+    println!("cost per delivered frame ~ n^{:.2} (n = 10, 50, 200)", slope(&pts));
+    println!("cost per sent frame      ~ n^{:.2} (n = 10, 50, 200)", slope(&sent_pts));
 }
 
 fn main() {

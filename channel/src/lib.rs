@@ -43,6 +43,9 @@
 //!   the message's last segment first goes on the air.
 //! - Only the 802.11p MAC; C-V2X / NR sidelink mode 2 is not modelled.
 
+// Units are written in brackets (`[m]`, `[dBm]`), which rustdoc would take for links.
+#![allow(rustdoc::broken_intra_doc_links)]
+
 pub mod config;
 pub mod faults;
 pub mod link_budget;
