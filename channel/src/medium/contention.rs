@@ -13,13 +13,22 @@ use rand::Rng;
 
 impl Medium {
     /// Picks the next frame of `node` and starts (or waits to start) its countdown.
+    /// The frame is taken from the queues when contention starts (highest category first) and
+    /// stays the node's frame until it is sent (or, for unicast, acknowledged or given up).
     pub(super) fn start_contention(&mut self, node: usize, now: u64) {
-        self.purge_dead_heads(node);
+        if self.nodes[node].in_flight.is_none() {
+            self.purge_dead_heads(node);
+            let nm = &mut self.nodes[node];
+            let Some(ac) = nm.head_ac() else {
+                nm.state = MacState::Idle;
+                return;
+            };
+            nm.in_flight = nm.queues[ac].pop_front();
+            nm.ac = ac;
+            nm.retries = 0;
+        }
         let nm = &mut self.nodes[node];
-        let Some(ac) = nm.head_ac() else {
-            nm.state = MacState::Idle;
-            return;
-        };
+        let ac = nm.ac;
         if !nm.backoff_drawn {
             if nm.retries == 0 {
                 nm.cw = AccessCategory::ALL[ac].edca().1;
@@ -27,7 +36,6 @@ impl Medium {
             nm.backoff_slots = self.rng_mac[node].gen_range(0..=nm.cw);
             nm.backoff_drawn = true;
         }
-        nm.ac = ac;
         nm.state = MacState::Contending;
         if nm.busy_count == 0 {
             self.schedule_access(node, now);
@@ -111,20 +119,21 @@ impl Medium {
         if nm.state != MacState::Contending {
             return;
         }
-        self.purge_dead_heads(node);
-        let nm = &mut self.nodes[node];
-        let Some(qf) = nm.head_ac().and_then(|ac| nm.queues[ac].pop_front()) else {
-            nm.state = MacState::Idle;
-            return;
-        };
         nm.backoff_drawn = false;
-        let absent = geom.antenna_position(node as u32, now).is_none();
-        if absent || self.dropouts.is_down(node as u32, now) {
-            self.nodes[node].retries = 0;
-            self.sender_drop(qf.msg, DropReason::NodeDown, now);
+        let Some(qf) = nm.in_flight else {
             self.start_contention(node, now);
             return;
+        };
+        let absent = geom.antenna_position(node as u32, now).is_none();
+        if !self.messages.contains_key(&qf.msg) {
+            self.nodes[node].in_flight = None;
+            self.start_contention(node, now);
+        } else if absent || self.dropouts.is_down(node as u32, now) {
+            self.nodes[node].in_flight = None;
+            self.sender_drop(qf.msg, DropReason::NodeDown, now);
+            self.start_contention(node, now);
+        } else {
+            self.transmit_data(node, qf, now, geom);
         }
-        self.transmit_data(node, qf, now, geom);
     }
 }

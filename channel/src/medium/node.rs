@@ -1,8 +1,8 @@
 //! Per-node MAC state: one queue per access category and a single backoff entity.
 //!
 //! Simplification: the four EDCA queues share one backoff entity with strict priority (the
-//! head frame is chosen, highest category first, when contention starts) instead of four
-//! internally contending entities.
+//! frame is taken from the queues, highest category first, when contention starts; a later
+//! higher-priority frame waits for it) instead of four internally contending entities.
 
 use crate::types::DropReason;
 use std::collections::VecDeque;
@@ -42,7 +42,7 @@ pub(super) struct NodeMac {
     /// Start of the current idle period while counting down; `None` while frozen.
     pub countdown_from_ns: Option<u64>,
     pub pending_access: Option<EventKey>,
-    /// The frame on the air or awaiting its ACK.
+    /// The frame being contended for, on the air or awaiting its ACK.
     pub in_flight: Option<QueuedFrame>,
     pub last_failure: Option<DropReason>,
 }
@@ -73,6 +73,6 @@ impl NodeMac {
 
     /// Frames waiting in all queues.
     pub fn queued_frames(&self) -> usize {
-        self.queues.iter().map(VecDeque::len).sum()
+        self.queues.iter().map(VecDeque::len).sum::<usize>() + usize::from(self.in_flight.is_some())
     }
 }

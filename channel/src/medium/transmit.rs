@@ -95,6 +95,7 @@ impl Medium {
         geom: &dyn Geometry,
     ) {
         let Some(rec) = self.messages.get_mut(&qf.msg) else {
+            self.nodes[node].in_flight = None;
             self.start_contention(node, now);
             return;
         };
@@ -106,6 +107,7 @@ impl Medium {
         let kind =
             FrameKind::Data { msg: qf.msg, seg: qf.seg, dst, payload_bytes: qf.payload_bytes };
         let Some(frame) = self.build_frame(node, kind, now, air, mpdu, geom) else {
+            self.nodes[node].in_flight = None;
             self.sender_drop(qf.msg, DropReason::NodeDown, now);
             self.start_contention(node, now);
             return;
@@ -116,9 +118,7 @@ impl Medium {
                 c.frames_sent += 1;
             }
         }
-        let nm = &mut self.nodes[node];
-        nm.in_flight = Some(qf);
-        nm.state = MacState::Transmitting;
+        self.nodes[node].state = MacState::Transmitting;
         self.put_on_air(frame, now);
     }
 
@@ -202,26 +202,24 @@ impl Medium {
         let limit = self.cfg.mac.unicast_retry_limit;
         let nm = &mut self.nodes[node];
         nm.state = MacState::Idle;
-        let Some(qf) = nm.in_flight.take() else {
-            self.start_contention(node, now);
-            return;
-        };
-        match failure {
-            None => nm.retries = 0,
-            Some(reason) => {
+        match (failure, nm.in_flight) {
+            (None, _) | (_, None) => {
+                nm.in_flight = None;
+                nm.retries = 0;
+            }
+            (Some(reason), Some(qf)) => {
                 nm.retries += 1;
                 nm.last_failure = Some(reason);
                 if nm.retries > limit {
                     nm.retries = 0;
+                    nm.in_flight = None;
                     if let Some(acc) = self.messages.get_mut(&qf.msg).and_then(|m| m.rx.first_mut())
                     {
                         acc.first_drop = Some(reason);
                     }
                     self.finalize(qf.msg, now);
                 } else {
-                    let ac = AccessCategory::ALL[nm.ac];
-                    nm.cw = next_cw(ac, nm.cw);
-                    nm.queues[nm.ac].push_front(qf);
+                    nm.cw = next_cw(AccessCategory::ALL[nm.ac], nm.cw);
                 }
             }
         }
