@@ -28,7 +28,7 @@ impl Geometry for Ring {
         Some([75.0 * a.cos(), 75.0 * a.sin(), 1.6])
     }
     fn obstruction(&self, a: NodeId, b: NodeId, _t_ns: u64) -> Obstruction {
-        if (a + b) % 3 == 0 {
+        if (a + b).is_multiple_of(3) {
             Obstruction::NlosVehicle { blocker_height_m: 3.0 }
         } else {
             Obstruction::Los
