@@ -105,3 +105,19 @@ fn medium_new_validates() {
         Ok(_) => panic!("invalid config accepted"),
     }
 }
+
+/// The resolved configuration serializes and reads back to the same value.
+#[test]
+fn config_round_trips_through_toml() {
+    let mut c = ChannelConfig::default();
+    c.model = ModelKind::Ideal;
+    c.propagation.los_mode = LosMode::Probability;
+    c.budget.deadline_ms = Some(100.0);
+    c.faults.blackouts_s = vec![[1.0, 2.0]];
+    let text = match toml::to_string(&c) {
+        Ok(t) => t,
+        Err(e) => panic!("serialize: {e}"),
+    };
+    assert!(text.contains("model = \"ideal\""), "{text}");
+    assert_eq!(parse(&text), Ok(c), "{text}");
+}

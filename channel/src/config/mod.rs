@@ -12,10 +12,10 @@ pub use sections::{
 };
 pub use validate::ConfigError;
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// The whole `[channel]` table.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ChannelConfig {
     /// `"80211p"` (radio model) or `"ideal"` (no loss, infinite rate).

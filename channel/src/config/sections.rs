@@ -1,7 +1,7 @@
 //! Sub-tables of `[channel]`, each with serde defaults.
 
 use super::ConfigError;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// Declares a string-named choice: parsed with `TryFrom<String>` so that an unknown name gives a
 /// [`ConfigError`] naming the key and the valid names.
@@ -22,6 +22,12 @@ macro_rules! choice {
                         format!("unknown name {:?}; valid: {}", s, [$($text),+].join(", ")),
                     )),
                 }
+            }
+        }
+
+        impl Serialize for $name {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.serialize_str(self.name())
             }
         }
 
@@ -76,7 +82,7 @@ choice!(
 );
 
 /// `[channel.propagation]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PropagationConfig {
     /// `"urban"` or `"highway"`.
@@ -105,7 +111,7 @@ impl Default for PropagationConfig {
 }
 
 /// `[channel.antennas]`: link budget of every node.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AntennaConfig {
     /// Transmit power [dBm].
@@ -133,7 +139,7 @@ impl Default for AntennaConfig {
 }
 
 /// `[channel.phy]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PhyConfig {
     /// 802.11p MCS index 0..=7 (2 = QPSK 1/2, 6 Mbit/s, ETSI default).
@@ -149,7 +155,7 @@ impl Default for PhyConfig {
 }
 
 /// `[channel.mac]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MacConfig {
     /// Largest application payload per frame [bytes]; larger messages are segmented.
@@ -178,7 +184,7 @@ impl Default for MacConfig {
 }
 
 /// `[channel.budget]`: per-vehicle token bucket (policing at `send`) and message deadline.
-#[derive(Debug, Clone, PartialEq, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct BudgetConfig {
     /// Token refill rate [bytes/s]; absent: no byte budget.
@@ -191,7 +197,7 @@ pub struct BudgetConfig {
 }
 
 /// Gilbert-Elliott two-state burst loss per directed link, stepped once per frame.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct BurstLossConfig {
     /// P(good -> bad) per frame.
@@ -211,7 +217,7 @@ impl Default for BurstLossConfig {
 }
 
 /// One node's down interval.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct NodeDropout {
     /// The node.
@@ -223,7 +229,7 @@ pub struct NodeDropout {
 }
 
 /// `[channel.faults]`.
-#[derive(Debug, Clone, PartialEq, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct FaultsConfig {
     /// Gilbert-Elliott burst loss; absent: off.
@@ -237,7 +243,7 @@ pub struct FaultsConfig {
 }
 
 /// `[channel.ideal]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct IdealConfig {
     /// Fixed latency of every delivery [ms] (0: same instant).
