@@ -109,8 +109,7 @@ fn medium_new_validates() {
 /// The resolved configuration serializes and reads back to the same value.
 #[test]
 fn config_round_trips_through_toml() {
-    let mut c = ChannelConfig::default();
-    c.model = ModelKind::Ideal;
+    let mut c = ChannelConfig { model: ModelKind::Ideal, ..ChannelConfig::default() };
     c.propagation.los_mode = LosMode::Probability;
     c.budget.deadline_ms = Some(100.0);
     c.faults.blackouts_s = vec![[1.0, 2.0]];
