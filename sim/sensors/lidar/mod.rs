@@ -1,0 +1,232 @@
+//! A spinning multi-channel LiDAR simulated by ray casting against the static index, the
+//! vehicles and a flat ground, with range noise, dropout and motion distortion.
+//!
+//! ```text
+//!  per time slice (16 a sweep):  ctx.dynamic_boxes(t) --> PreparedBox list (ego removed)
+//!  per column (azimuth):         ctx.sensor_pose(t) --> 2D ray --> grid DDA --> spans
+//!  per channel (elevation):      ground + first span hit --> dropout --> range noise
+//!                                --> LidarPoint in the sensor frame at that column's time
+//! ```
+//!
+//! Model, and what it simplifies:
+//! - The sensor frame is the LiDAR's pose from the context (x forward, z up, no roll/pitch).
+//!   Points are in the sensor frame at the time their column fired: a moving sensor gives a
+//!   motion-distorted sweep. All channels of a column fire at the same instant.
+//! - Vehicles are frozen within each of the time slices, evaluated at the slice's middle
+//!   column; the sensor pose is exact per column.
+//! - Intensity = reflectivity * |cos(incidence)|, clamped to [0, 1], with no range falloff
+//!   (a calibrated-reflectivity sensor).
+//! - Range noise is Gaussian along the beam (`range_noise_m`), clamped at zero range; each
+//!   return is dropped with probability `dropout` (Bernoulli), drawn before the noise.
+//!   Random draws happen only for rays that hit, in column-major, channel order.
+
+mod column;
+mod pattern;
+mod span;
+mod vehicles;
+
+pub use pattern::BeamPattern;
+
+use crate::kernel::{SimDuration, SimTime};
+use crate::scene::{DynamicBox, PointLabel};
+use crate::sensors::scene_index::StaticIndex;
+use crate::sensors::{LidarParams, SensorError, SweepStats};
+use column::{ColumnRay, ColumnScratch};
+use rand::Rng;
+use rand_distr::{Distribution, StandardNormal};
+use slammot_algos::{LidarPoint, PointCloud, Pose2, Pose3};
+use span::{Beam, Span};
+use vehicles::PreparedBox;
+
+/// Number of time slices per sweep at which vehicle boxes are evaluated, by default.
+pub const DEFAULT_TIME_SLICES: u32 = 16;
+
+/// What the LiDAR needs to know of the world during a sweep.
+pub trait SweepContext {
+    /// Pose of the LiDAR's optical centre in the world at `t` (`z_m`: its world height).
+    fn sensor_pose(&self, t: SimTime) -> Pose3;
+    /// Boxes of the vehicles at `t`.
+    fn dynamic_boxes(&self, t: SimTime) -> Vec<DynamicBox>;
+    /// The id of the vehicle carrying the sensor; its box is never hit. Boxes whose
+    /// footprint holds the sensor are ignored in any case.
+    fn ego_vehicle_id(&self) -> Option<u32> {
+        None
+    }
+}
+
+/// One sweep: the cloud, a ground-truth label per point (same order), and counts.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LidarSweep {
+    pub cloud: PointCloud,
+    pub labels: Vec<PointLabel>,
+    pub stats: SweepStats,
+}
+
+/// A LiDAR with validated settings and its precomputed firing pattern.
+#[derive(Debug, Clone)]
+pub struct Lidar {
+    params: LidarParams,
+    pattern: BeamPattern,
+    time_slices: u32,
+}
+
+impl Lidar {
+    /// Validates `params` (typed error naming the bad setting) and precomputes the pattern.
+    pub fn new(params: LidarParams) -> Result<Lidar, SensorError> {
+        let pattern = BeamPattern::new(&params)?;
+        Ok(Lidar { params, pattern, time_slices: DEFAULT_TIME_SLICES })
+    }
+
+    /// Sets the number of vehicle time slices per sweep (at least 1, at most one a column).
+    pub fn with_time_slices(mut self, slices: u32) -> Lidar {
+        self.time_slices = slices.clamp(1, self.pattern.columns() as u32);
+        self
+    }
+
+    pub fn params(&self) -> &LidarParams {
+        &self.params
+    }
+
+    pub fn pattern(&self) -> &BeamPattern {
+        &self.pattern
+    }
+
+    /// Rays fired per sweep: channels * columns.
+    pub fn rays_per_sweep(&self) -> u64 {
+        (self.pattern.channels() * self.pattern.columns()) as u64
+    }
+
+    /// Duration of one sweep, `1 / rotation_hz`.
+    pub fn sweep_duration(&self) -> SimDuration {
+        SimDuration::from_secs_f64(1.0 / self.params.rotation_hz)
+    }
+
+    /// Pose of a LiDAR mounted `mount_height_m` above the ground at the vehicle's pose.
+    pub fn mounted_pose(&self, vehicle: Pose2, ground_z_m: f64) -> Pose3 {
+        Pose3::new(vehicle, ground_z_m + self.params.mount_height_m)
+    }
+
+    /// Casts one sweep starting at `start`.
+    pub fn sweep<R: Rng + ?Sized>(
+        &self,
+        index: &StaticIndex,
+        ctx: &impl SweepContext,
+        start: SimTime,
+        rng: &mut R,
+    ) -> LidarSweep {
+        let mut out = LidarSweep::default();
+        self.sweep_into(index, ctx, start, rng, &mut out);
+        out
+    }
+
+    /// Casts one sweep into `out`, reusing its buffers.
+    pub fn sweep_into<R: Rng + ?Sized>(
+        &self,
+        index: &StaticIndex,
+        ctx: &impl SweepContext,
+        start: SimTime,
+        rng: &mut R,
+        out: &mut LidarSweep,
+    ) {
+        let cols = self.pattern.columns();
+        out.cloud.points.clear();
+        out.labels.clear();
+        out.cloud.stamp_ns = start.as_nanos();
+        out.stats = SweepStats { stamp_ns: start.as_nanos(), ..SweepStats::default() };
+        let mut scratch = ColumnScratch::new(index);
+        let mut boxes: Vec<PreparedBox> = Vec::new();
+        let per_slice = cols.div_ceil(self.time_slices as usize);
+        let s_lim = self.pattern.s_max.iter().fold(0.0f64, |a, &b| a.max(b));
+        for j in 0..cols {
+            if j % per_slice == 0 {
+                let mid = (j + (per_slice.min(cols - j) - 1) / 2) as f64;
+                let t = start + SimDuration::from_secs_f64(mid * self.pattern.column_dt_s);
+                let p = ctx.sensor_pose(t).pose2;
+                vehicles::prepare(&ctx.dynamic_boxes(t), ctx.ego_vehicle_id(), [p.x_m, p.y_m], &mut boxes);
+            }
+            let t = start + SimDuration::from_secs_f64(self.pattern.column_time_s(j));
+            let pose = ctx.sensor_pose(t);
+            let (sy, cy) = pose.pose2.yaw_rad.sin_cos();
+            let (ca, sa) = (self.pattern.cos_az[j], self.pattern.sin_az[j]);
+            let ray = ColumnRay {
+                o: [pose.pose2.x_m, pose.pose2.y_m],
+                u: [cy * ca - sy * sa, sy * ca + cy * sa],
+                z0: pose.z_m,
+                s_lim,
+            };
+            scratch.gather(index, &boxes, &ray);
+            self.cast_column(index, j, &ray, &scratch.spans, rng, out);
+        }
+    }
+
+    /// Resolves every channel of column `j` against the ground and the column's spans.
+    fn cast_column<R: Rng + ?Sized>(
+        &self,
+        index: &StaticIndex,
+        j: usize,
+        ray: &ColumnRay,
+        spans: &[Span],
+        rng: &mut R,
+        out: &mut LidarSweep,
+    ) {
+        let p = &self.pattern;
+        let (ca, sa) = (p.cos_az[j], p.sin_az[j]);
+        let time_offset_s = p.column_time_s(j) as f32;
+        let ground = index.ground_z_m;
+        for ch in 0..p.channels() {
+            let beam = Beam { tan_el: p.tan_el[ch], cos_el: p.cos_el[ch], sin_el: p.sin_el[ch] };
+            let mut best = p.s_max[ch];
+            let mut hit: Option<(PointLabel, f32, f32)> = None;
+            if beam.tan_el < 0.0 && ray.z0 > ground {
+                let s = (ground - ray.z0) / beam.tan_el;
+                if s <= best {
+                    best = s;
+                    hit = Some((PointLabel::Ground, index.ground_reflectivity, beam.sin_el.abs() as f32));
+                }
+            }
+            for sp in spans {
+                if sp.s_in >= best {
+                    break;
+                }
+                if let Some((s, cos)) = sp.hit(ray.z0, &beam) {
+                    if s < best {
+                        best = s;
+                        hit = Some((sp.label, sp.reflectivity, cos));
+                    }
+                }
+            }
+            out.stats.rays_cast += 1;
+            let Some((label, reflectivity, cos)) = hit else { continue };
+            out.stats.hits += 1;
+            if self.params.dropout > 0.0 && rng.gen::<f64>() < self.params.dropout {
+                out.stats.dropped += 1;
+                continue;
+            }
+            let mut range_m = best / beam.cos_el;
+            if self.params.range_noise_m > 0.0 {
+                let n: f64 = StandardNormal.sample(rng);
+                range_m = (range_m + self.params.range_noise_m * n).max(0.0);
+            }
+            let h = range_m * beam.cos_el;
+            out.cloud.points.push(LidarPoint {
+                x_m: (h * ca) as f32,
+                y_m: (h * sa) as f32,
+                z_m: (range_m * beam.sin_el) as f32,
+                intensity: (reflectivity * cos).clamp(0.0, 1.0),
+                time_offset_s,
+            });
+            out.labels.push(label);
+        }
+    }
+}
+
+/// One sweep with `params` (validated on each call; keep a [`Lidar`] to reuse the pattern).
+pub fn sweep<R: Rng + ?Sized>(
+    index: &StaticIndex,
+    params: &LidarParams,
+    ctx: &impl SweepContext,
+    start: SimTime,
+    rng: &mut R,
+) -> Result<LidarSweep, SensorError> {
+    Ok(Lidar::new(params.clone())?.sweep(index, ctx, start, rng))
+}
