@@ -31,7 +31,12 @@ pub struct Gnss {
 impl Gnss {
     pub fn new(params: GnssParams) -> Result<Gnss, SensorError> {
         let p = &params;
-        check(p.rate_hz.is_finite() && p.rate_hz > 0.0, "rate_hz", p.rate_hz, "a positive rate [Hz]")?;
+        check(
+            p.rate_hz.is_finite() && p.rate_hz > 0.0,
+            "rate_hz",
+            p.rate_hz,
+            "a positive rate [Hz]",
+        )?;
         check(p.sigma_m.is_finite() && p.sigma_m >= 0.0, "sigma_m", p.sigma_m, "sigma >= 0 [m]")?;
         check(
             p.degraded_factor.is_finite() && p.degraded_factor >= 1.0,

@@ -41,11 +41,24 @@ pub struct Odometry {
 
 impl Odometry {
     /// Validates `params` and draws the vehicle's constant gyro bias from `rng` (one normal).
-    pub fn new<R: Rng + ?Sized>(params: OdometryParams, rng: &mut R) -> Result<Odometry, SensorError> {
+    pub fn new<R: Rng + ?Sized>(
+        params: OdometryParams,
+        rng: &mut R,
+    ) -> Result<Odometry, SensorError> {
         let p = &params;
-        check(p.rate_hz.is_finite() && p.rate_hz > 0.0, "rate_hz", p.rate_hz, "a positive rate [Hz]")?;
+        check(
+            p.rate_hz.is_finite() && p.rate_hz > 0.0,
+            "rate_hz",
+            p.rate_hz,
+            "a positive rate [Hz]",
+        )?;
         let nonneg = |v: f64| v.is_finite() && v >= 0.0;
-        check(nonneg(p.speed_noise_frac), "speed_noise_frac", p.speed_noise_frac, "a fraction >= 0")?;
+        check(
+            nonneg(p.speed_noise_frac),
+            "speed_noise_frac",
+            p.speed_noise_frac,
+            "a fraction >= 0",
+        )?;
         check(
             nonneg(p.yaw_rate_noise_rps),
             "yaw_rate_noise_rps",

@@ -4,7 +4,9 @@
 
 use super::span::{Span, SphereTerms};
 use super::vehicles::PreparedBox;
-use crate::sensors::scene_index::crossings::{circle_chord, edge_crossing, pair_crossings, Crossing};
+use crate::sensors::scene_index::crossings::{
+    circle_chord, edge_crossing, pair_crossings, Crossing,
+};
 use crate::sensors::scene_index::{StaticIndex, CIRCLE_FLAG};
 
 /// Reusable per-sweep buffers: nothing is allocated per column or per ray once warm.

@@ -142,7 +142,12 @@ impl Lidar {
                 let mid = (j + (per_slice.min(cols - j) - 1) / 2) as f64;
                 let t = start + SimDuration::from_secs_f64(mid * self.pattern.column_dt_s);
                 let p = ctx.sensor_pose(t).pose2;
-                vehicles::prepare(&ctx.dynamic_boxes(t), ctx.ego_vehicle_id(), [p.x_m, p.y_m], &mut boxes);
+                vehicles::prepare(
+                    &ctx.dynamic_boxes(t),
+                    ctx.ego_vehicle_id(),
+                    [p.x_m, p.y_m],
+                    &mut boxes,
+                );
             }
             let t = start + SimDuration::from_secs_f64(self.pattern.column_time_s(j));
             let pose = ctx.sensor_pose(t);
@@ -181,7 +186,11 @@ impl Lidar {
                 let s = (ground - ray.z0) / beam.tan_el;
                 if s <= best {
                     best = s;
-                    hit = Some((PointLabel::Ground, index.ground_reflectivity, beam.sin_el.abs() as f32));
+                    hit = Some((
+                        PointLabel::Ground,
+                        index.ground_reflectivity,
+                        beam.sin_el.abs() as f32,
+                    ));
                 }
             }
             for sp in spans {

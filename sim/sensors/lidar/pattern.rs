@@ -33,7 +33,8 @@ impl BeamPattern {
         validate(p)?;
         let n = p.channels as usize;
         let step = if n > 1 { (p.fov_lower_deg - p.fov_upper_deg) / (n - 1) as f64 } else { 0.0 };
-        let el: Vec<f64> = (0..n).map(|i| (p.fov_upper_deg + step * i as f64).to_radians()).collect();
+        let el: Vec<f64> =
+            (0..n).map(|i| (p.fov_upper_deg + step * i as f64).to_radians()).collect();
         let cols = columns_of(p);
         let az: Vec<f64> = (0..cols).map(|j| j as f64 * TAU / cols as f64).collect();
         Ok(BeamPattern {

@@ -180,7 +180,12 @@ fn for_cells(grid: &Grid, b: [f64; 4], mut f: impl FnMut(usize, usize)) {
 fn segment_touches_cell(grid: &Grid, a: [f64; 2], b: [f64; 2], ix: usize, iy: usize) -> bool {
     let x0 = grid.origin[0] + ix as f64 * grid.cell_m;
     let y0 = grid.origin[1] + iy as f64 * grid.cell_m;
-    let corners = [[x0, y0], [x0 + grid.cell_m, y0], [x0, y0 + grid.cell_m], [x0 + grid.cell_m, y0 + grid.cell_m]];
+    let corners = [
+        [x0, y0],
+        [x0 + grid.cell_m, y0],
+        [x0, y0 + grid.cell_m],
+        [x0 + grid.cell_m, y0 + grid.cell_m],
+    ];
     let side = |p: [f64; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
     let pos = corners.iter().any(|&p| side(p) >= 0.0);
     let neg = corners.iter().any(|&p| side(p) <= 0.0);

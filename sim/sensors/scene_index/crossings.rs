@@ -41,7 +41,12 @@ pub(crate) fn edge_crossing(e: &Edge, o: [f64; 2], u: [f64; 2], s_max: f64) -> O
 
 /// The chord `(s_in, s_out, |cos| at entry)` of the circle `(c, r)` on the ray's line.
 #[inline]
-pub(crate) fn circle_chord(c: [f64; 2], r: f64, o: [f64; 2], u: [f64; 2]) -> Option<(f64, f64, f32)> {
+pub(crate) fn circle_chord(
+    c: [f64; 2],
+    r: f64,
+    o: [f64; 2],
+    u: [f64; 2],
+) -> Option<(f64, f64, f32)> {
     let w = [o[0] - c[0], o[1] - c[1]];
     let wu = w[0] * u[0] + w[1] * u[1];
     let perp2 = w[0] * w[0] + w[1] * w[1] - wu * wu;
@@ -193,14 +198,17 @@ mod tests {
         let (a, b, c) = circle_chord([5.0, 0.0], 1.0, [0.0, 0.0], [1.0, 0.0]).unwrap_or_default();
         assert!((a - 4.0).abs() < 1e-12 && (b - 6.0).abs() < 1e-12 && (c - 1.0).abs() < 1e-6);
         let yaw = 0.5f64;
-        let r = rect_interval([10.0, 0.0], [yaw.cos(), yaw.sin()], [2.0, 1.0], [0.0, 0.0], [1.0, 0.0]);
+        let r =
+            rect_interval([10.0, 0.0], [yaw.cos(), yaw.sin()], [2.0, 1.0], [0.0, 0.0], [1.0, 0.0]);
         let (a, _, c) = r.unwrap_or_default();
         // Entry through the face x' = -2 or y' = -1 of the rotated box: check it analytically.
         let p = [a, 0.0];
         let local = [(p[0] - 10.0) * yaw.cos(), -(p[0] - 10.0) * yaw.sin()];
         assert!((local[0] + 2.0).abs() < 1e-9 || (local[1].abs() - 1.0).abs() < 1e-9);
         assert!(c > 0.0 && c <= 1.0);
-        assert!(rect_interval([10.0, 5.0], [1.0, 0.0], [2.0, 1.0], [0.0, 0.0], [1.0, 0.0]).is_none());
+        assert!(
+            rect_interval([10.0, 5.0], [1.0, 0.0], [2.0, 1.0], [0.0, 0.0], [1.0, 0.0]).is_none()
+        );
     }
 
     #[test]

@@ -53,13 +53,15 @@ impl StaticIndex {
     /// inside one), if one lies within `max_m`; `None` otherwise. Looks only at the grid cells
     /// within `max_m` of `p`.
     pub fn nearest_building_m(&self, p: [f64; 2], max_m: f64) -> Option<f64> {
-        if self.objects.iter().any(|o| {
-            o.kind == StaticKind::Building && inside_footprint(&self.edges, o, p)
-        }) {
+        if self
+            .objects
+            .iter()
+            .any(|o| o.kind == StaticKind::Building && inside_footprint(&self.edges, o, p))
+        {
             return Some(0.0);
         }
         let g = &self.grid;
-        if g.nx == 0 || !(max_m >= 0.0) {
+        if g.nx == 0 || max_m.is_nan() || max_m < 0.0 {
             return None;
         }
         let clamp_x = |v: i64| v.clamp(0, g.nx as i64 - 1) as usize;
@@ -75,7 +77,7 @@ impl StaticIndex {
                         continue;
                     }
                     let dist = point_segment_distance(p, e.a, e.b);
-                    if dist <= max_m && best.map_or(true, |b| dist < b) {
+                    if dist <= max_m && best.is_none_or(|b| dist < b) {
                         best = Some(dist);
                     }
                 }
