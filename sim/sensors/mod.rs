@@ -2,11 +2,12 @@
 //! index they (and the radio's obstruction queries) share.
 //!
 //! ```text
-//!  StaticScene --StaticIndex::new (once)--> StaticIndex --+--> lidar::Lidar::sweep --> LidarSweep
-//!                                                         |      (cloud, labels, SweepStats)
+//!  StaticScene --StaticIndex::new (once)--> StaticIndex --+--> Lidar::sweep --> LidarSweep
+//!                                                         |    (cloud, labels, SweepStats)
 //!  SweepContext (sensor pose, vehicle boxes at t) --------+
-//!                                                         +--> building_blocks / nearest_building_m
-//!  vehicle truth (pose, speed, yaw rate) --> gnss::Gnss::fix, odometry::Odometry::sample
+//!                                                         +--> building_blocks,
+//!                                                              nearest_building_m
+//!  vehicle truth (pose, speed, yaw rate) --> Gnss::fix, Odometry::sample
 //! ```
 //!
 //! Every random draw comes from a generator the caller passes in (a seeded ChaCha stream).

@@ -52,8 +52,10 @@ impl Grid {
 
     /// Calls `visit` with the items of every cell that the ray `o + t d`, `t` in `[0, t_max]`,
     /// crosses, in order of `t`. `d` need not be unit length (`t` is in units of `d`).
+    /// Non-finite inputs visit nothing.
     pub fn traverse(&self, o: [f64; 2], d: [f64; 2], t_max: f64, mut visit: impl FnMut(&[u32])) {
-        if self.nx == 0 || self.ny == 0 {
+        let finite = o.iter().chain(&d).all(|v| v.is_finite()) && t_max.is_finite();
+        if self.nx == 0 || self.ny == 0 || !finite {
             return;
         }
         let n = [self.nx, self.ny];
