@@ -130,6 +130,12 @@ fn bench_sweep(c: &mut Criterion) {
     g.bench_function("sweep_64ch_intersection", |b| {
         b.iter(|| lidar.sweep_into(&index, &Traffic, SimTime::ZERO, &mut rng, &mut out))
     });
+    // The same sweep without range noise and dropout: what the random draws cost.
+    let exact = LidarParams { range_noise_m: 0.0, dropout: 0.0, ..LidarParams::default() };
+    let exact = Lidar::new(exact).unwrap_or_else(|e| panic!("lidar: {e}"));
+    g.bench_function("sweep_64ch_intersection_noiseless", |b| {
+        b.iter(|| exact.sweep_into(&index, &Traffic, SimTime::ZERO, &mut rng, &mut out))
+    });
     let empty = StaticIndex::new(&StaticScene { objects: vec![], ..intersection_scene() })
         .unwrap_or_else(|e| panic!("scene: {e}"));
     g.bench_function("sweep_64ch_ground_only", |b| {

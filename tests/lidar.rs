@@ -277,11 +277,22 @@ fn labels_match_geometry() {
         shape: Shape::Sphere { center: [-12.0, 4.0, 4.0], radius_m: 2.5 },
         reflectivity: 0.4,
     };
-    let index = scene(vec![building(1, 20.0, -10.0, 30.0, 10.0, 15.0, 0.5), pole, crown]);
+    // A parked car lower than the sensor: its roof is seen from above.
+    let parked = StaticObject {
+        id: 9,
+        kind: StaticKind::ParkedCar,
+        shape: Shape::Prism {
+            footprint: vec![[3.0, -6.0], [7.0, -6.0], [7.0, -4.2], [3.0, -4.2]],
+            z_min_m: 0.0,
+            z_max_m: 1.5,
+        },
+        reflectivity: 0.6,
+    };
+    let index = scene(vec![building(1, 20.0, -10.0, 30.0, 10.0, 15.0, 0.5), pole, crown, parked]);
     let vehicle = car(4, -6.0, -8.0);
     let s = run(&lidar(0.0, 0.0), &index, &Ctx::still(vec![vehicle]), 6);
     let world = |p: &LidarPoint| [p.x_m as f64, p.y_m as f64, p.z_m as f64 + SENSOR_Z];
-    let mut counts = [0usize; 5];
+    let mut counts = [0usize; 7];
     for (p, l) in s.cloud.points.iter().zip(&s.labels) {
         let w = world(p);
         match *l {
@@ -305,6 +316,15 @@ fn labels_match_geometry() {
                     ((w[0] + 12.0).powi(2) + (w[1] - 4.0).powi(2) + (w[2] - 4.0).powi(2)).sqrt();
                 assert!((d - 2.5).abs() < 1e-4, "crown point at {d} from centre");
             }
+            PointLabel::Static { id: 9, kind } => {
+                counts[5] += 1;
+                assert_eq!(kind, StaticKind::ParkedCar);
+                let inside = (2.999..=7.001).contains(&w[0]) && (-6.001..=-4.199).contains(&w[1]);
+                assert!(inside && w[2] <= 1.5001, "parked car point outside: {w:?}");
+                if (w[2] - 1.5).abs() < 1e-4 {
+                    counts[6] += 1;
+                }
+            }
             PointLabel::Vehicle { id: 4 } => {
                 counts[4] += 1;
                 let mut b = vehicle.box3.bev;
@@ -315,7 +335,8 @@ fn labels_match_geometry() {
             other => panic!("unexpected label {other:?}"),
         }
     }
-    assert!(counts.iter().all(|&c| c > 10), "every object must be seen: {counts:?}");
+    // counts[6]: parked-car points on its roof.
+    assert!(counts.iter().all(|&c| c > 10), "every object (and the roof) seen: {counts:?}");
 }
 
 #[test]

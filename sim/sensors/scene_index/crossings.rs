@@ -194,6 +194,33 @@ mod tests {
     }
 
     #[test]
+    fn concave_footprint_gives_two_intervals() {
+        // A "U" open to +y: x in [0, 6], y in [0, 4], notch x in [2, 4], y in [1, 4].
+        let p: [[f64; 2]; 8] = [
+            [0.0, 0.0],
+            [6.0, 0.0],
+            [6.0, 4.0],
+            [4.0, 4.0],
+            [4.0, 1.0],
+            [2.0, 1.0],
+            [2.0, 4.0],
+            [0.0, 4.0],
+        ];
+        let edges: Vec<Edge> = (0..p.len())
+            .map(|i| {
+                let (a, b) = (p[i], p[(i + 1) % p.len()]);
+                let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+                Edge { a, b, inv_len: 1.0 / len, object: 3 }
+            })
+            .collect();
+        let mut cs: Vec<Crossing> =
+            edges.iter().filter_map(|e| edge_crossing(e, [-1.0, 2.0], [1.0, 0.0], 100.0)).collect();
+        let mut out = Vec::new();
+        pair_crossings(&mut cs, 100.0, |o, a, b, _| out.push((o, a, b)));
+        assert_eq!(out, vec![(3, 1.0, 3.0), (3, 5.0, 7.0)]);
+    }
+
+    #[test]
     fn circle_and_rectangle_intervals() {
         let (a, b, c) = circle_chord([5.0, 0.0], 1.0, [0.0, 0.0], [1.0, 0.0]).unwrap_or_default();
         assert!((a - 4.0).abs() < 1e-12 && (b - 6.0).abs() < 1e-12 && (c - 1.0).abs() < 1e-6);
