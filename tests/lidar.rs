@@ -426,3 +426,78 @@ fn odometry_bias_and_noise_statistics() {
         assert!((rel_std / p.speed_noise_frac - 1.0).abs() < 0.05, "speed std (seed {seed})");
     }
 }
+
+/// A random town: rotated (many-edged for some) buildings, trees and poles.
+fn random_scene(seed: u64) -> StaticScene {
+    use rand::Rng;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut objects = Vec::new();
+    for id in 0..20u32 {
+        let (cx, cy): (f64, f64) = (rng.gen_range(-80.0..80.0), rng.gen_range(-80.0..80.0));
+        if cx.hypot(cy) < 12.0 {
+            continue;
+        }
+        let n = if id % 3 == 0 { 17 } else { 4 };
+        let (r, yaw): (f64, f64) = (rng.gen_range(3.0..9.0), rng.gen_range(0.0..6.3));
+        let footprint = (0..n)
+            .map(|k| {
+                let a = yaw + k as f64 * std::f64::consts::TAU / n as f64;
+                [cx + r * a.cos(), cy + r * a.sin()]
+            })
+            .collect();
+        let shape = Shape::Prism { footprint, z_min_m: 0.0, z_max_m: rng.gen_range(4.0..30.0) };
+        objects.push(StaticObject { id, kind: StaticKind::Building, shape, reflectivity: 0.5 });
+    }
+    for id in 100..140u32 {
+        let (x, y) = (rng.gen_range(-60.0..60.0), rng.gen_range(-60.0..60.0));
+        let shape = if id % 2 == 0 {
+            Shape::Cylinder { center: [x, y], radius_m: 0.2, z_min_m: 0.0, z_max_m: 7.0 }
+        } else {
+            Shape::Sphere { center: [x, y, 4.0], radius_m: 2.0 }
+        };
+        objects.push(StaticObject { id, kind: StaticKind::Tree, shape, reflectivity: 0.4 });
+    }
+    StaticScene { ground_z_m: 0.0, ground_reflectivity: 0.2, objects }
+}
+
+#[test]
+fn grid_size_does_not_change_the_sweep() {
+    // One huge cell is a brute-force reference: every item is tested on every column.
+    for seed in 0..3u64 {
+        let s = random_scene(seed);
+        let ctx = Ctx {
+            start_xy: [1.0, -2.0],
+            velocity_mps: [6.0, 3.0],
+            boxes: vec![car(1, 8.0, 8.0)],
+            ego: None,
+        };
+        let l = lidar(0.02, 0.1);
+        let sweeps: Vec<LidarSweep> = [1.0, 4.0, 1e4]
+            .iter()
+            .map(|&cell| {
+                let index = StaticIndex::with_cell_size(&s, cell).unwrap_or_else(|e| panic!("{e}"));
+                run(&l, &index, &ctx, seed)
+            })
+            .collect();
+        let statics =
+            sweeps[0].labels.iter().filter(|l| matches!(l, PointLabel::Static { .. })).count();
+        assert!(statics > 2000, "scene too empty: {statics} static points (seed {seed})");
+        assert_eq!(sweeps[0], sweeps[2], "1 m grid vs one cell (seed {seed})");
+        assert_eq!(sweeps[1], sweeps[2], "4 m grid vs one cell (seed {seed})");
+    }
+}
+
+#[test]
+fn invalid_scene_is_a_typed_error() {
+    let bad = StaticObject {
+        id: 42,
+        kind: StaticKind::Building,
+        shape: Shape::Prism { footprint: vec![[0.0, 0.0], [1.0, 0.0]], z_min_m: 0.0, z_max_m: 3.0 },
+        reflectivity: 0.5,
+    };
+    let s = StaticScene { ground_z_m: 0.0, ground_reflectivity: 0.2, objects: vec![bad] };
+    match StaticIndex::new(&s) {
+        Err(slammot::sensors::SensorError::InvalidObject { id, .. }) => assert_eq!(id, 42),
+        other => panic!("expected InvalidObject for id 42, got {other:?}"),
+    }
+}

@@ -32,6 +32,7 @@ use crate::scene::{DynamicBox, PointLabel};
 use crate::sensors::scene_index::StaticIndex;
 use crate::sensors::{LidarParams, SensorError, SweepStats};
 use column::{ColumnRay, ColumnScratch};
+use rand::distributions::Bernoulli;
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 use slammot_algos::{LidarPoint, PointCloud, Pose2, Pose3};
@@ -68,13 +69,19 @@ pub struct Lidar {
     params: LidarParams,
     pattern: BeamPattern,
     time_slices: u32,
+    /// Dropout draw (one `u64` compared with an integer threshold); `None` when 0.
+    dropout: Option<Bernoulli>,
 }
 
 impl Lidar {
     /// Validates `params` (typed error naming the bad setting) and precomputes the pattern.
     pub fn new(params: LidarParams) -> Result<Lidar, SensorError> {
         let pattern = BeamPattern::new(&params)?;
-        Ok(Lidar { params, pattern, time_slices: DEFAULT_TIME_SLICES })
+        let dropout = match Bernoulli::new(params.dropout) {
+            Ok(b) if params.dropout > 0.0 => Some(b),
+            _ => None,
+        };
+        Ok(Lidar { params, pattern, time_slices: DEFAULT_TIME_SLICES, dropout })
     }
 
     /// Sets the number of vehicle time slices per sweep (at least 1, at most one a column).
@@ -207,7 +214,7 @@ impl Lidar {
             out.stats.rays_cast += 1;
             let Some((label, reflectivity, cos)) = hit else { continue };
             out.stats.hits += 1;
-            if self.params.dropout > 0.0 && rng.gen::<f64>() < self.params.dropout {
+            if self.dropout.is_some_and(|d| d.sample(rng)) {
                 out.stats.dropped += 1;
                 continue;
             }

@@ -73,7 +73,7 @@ fn columns_of(p: &LidarParams) -> usize {
 }
 
 fn validate(p: &LidarParams) -> Result<(), SensorError> {
-    check(p.channels >= 1, "channels", p.channels as f64, "at least 1")?;
+    check((1..=4096).contains(&p.channels), "channels", p.channels as f64, "1 to 4096")?;
     let fov_ok = |v: f64| v.is_finite() && v > -90.0 && v < 90.0;
     check(fov_ok(p.fov_upper_deg), "fov_upper_deg", p.fov_upper_deg, "in (-90, 90) deg")?;
     check(fov_ok(p.fov_lower_deg), "fov_lower_deg", p.fov_lower_deg, "in (-90, 90) deg")?;
