@@ -44,6 +44,32 @@ impl SweepContext for Ctx {
     }
 }
 
+/// A still sensor at the origin and vehicles moving at one velocity.
+struct MovingTraffic {
+    boxes_at_zero: Vec<DynamicBox>,
+    velocity_mps: [f64; 2],
+}
+
+impl MovingTraffic {
+    fn boxes_at(&self, t_s: f64) -> Vec<DynamicBox> {
+        let mut v = self.boxes_at_zero.clone();
+        for b in &mut v {
+            b.box3.bev.x_m += self.velocity_mps[0] * t_s;
+            b.box3.bev.y_m += self.velocity_mps[1] * t_s;
+        }
+        v
+    }
+}
+
+impl SweepContext for MovingTraffic {
+    fn sensor_pose(&self, _t: SimTime) -> Pose3 {
+        Pose3::new(Pose2::IDENTITY, SENSOR_Z)
+    }
+    fn dynamic_boxes(&self, t: SimTime) -> Vec<DynamicBox> {
+        self.boxes_at(t.as_secs_f64())
+    }
+}
+
 fn building(id: u32, x0: f64, y0: f64, x1: f64, y1: f64, height_m: f64, refl: f64) -> StaticObject {
     StaticObject {
         id,
@@ -75,7 +101,7 @@ fn lidar(noise_m: f64, dropout: f64) -> Lidar {
     Lidar::new(p).unwrap_or_else(|e| panic!("lidar: {e}"))
 }
 
-fn run(l: &Lidar, index: &StaticIndex, ctx: &Ctx, seed: u64) -> LidarSweep {
+fn run(l: &Lidar, index: &StaticIndex, ctx: &impl SweepContext, seed: u64) -> LidarSweep {
     l.sweep(index, ctx, SimTime::ZERO, &mut ChaCha8Rng::seed_from_u64(seed))
 }
 
@@ -186,6 +212,8 @@ fn point_count_follows_configuration() {
     let cols = l.pattern().columns();
     assert_eq!(s.stats.rays_cast, (64 * cols) as u64);
     assert_eq!(l.rays_per_sweep(), (64 * cols) as u64);
+    assert_eq!(l.sweeps_per_frame(), 2);
+    assert_eq!(l.sweep_duration().as_nanos(), 50_000_000);
     assert_eq!(ground_channels(&l), 57);
     assert_eq!(s.cloud.len(), ground_channels(&l) * cols);
     assert_eq!(s.stats.dropped, 0);
@@ -235,6 +263,32 @@ fn motion_distortion_shifts_wall_by_v_times_t() {
     }
     let t_max = wall.iter().map(|p| p.time_offset_s).fold(0.0f32, f32::max);
     assert!(t_max > 0.045, "late columns (azimuth near 360 deg) must see the wall: {t_max}");
+}
+
+#[test]
+fn moving_vehicle_is_seen_where_it_is_at_its_time_slice() {
+    let index = scene(vec![]);
+    let v = 20.0;
+    let ctx = MovingTraffic { boxes_at_zero: vec![car(5, -2.0, 8.0)], velocity_mps: [v, 0.0] };
+    let l = lidar(0.0, 0.0);
+    let s = run(&l, &index, &ctx, 7);
+    let pts = of_label(&s, PointLabel::Vehicle { id: 5 });
+    assert!(pts.len() > 100);
+    // Boxes are frozen per slice (16 a sweep): a point may be off the box at its own time by
+    // at most v * half a slice.
+    let slack = v * 0.5 * (0.05 / 16.0) + 1e-3;
+    let mut off_at_zero = 0;
+    for p in &pts {
+        let w = [p.x_m as f64, p.y_m as f64];
+        let mut b = ctx.boxes_at(p.time_offset_s as f64)[0].box3.bev;
+        b.length_m += 2.0 * slack;
+        b.width_m += 2.0 * slack;
+        assert!(b.contains(w), "point {w:?} at t {} off the moving box", p.time_offset_s);
+        if !ctx.boxes_at(0.0)[0].box3.bev.contains(w) {
+            off_at_zero += 1;
+        }
+    }
+    assert!(off_at_zero > pts.len() / 4, "motion not reflected: {off_at_zero} of {}", pts.len());
 }
 
 #[test]

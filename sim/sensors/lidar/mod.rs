@@ -108,6 +108,12 @@ impl Lidar {
         SimDuration::from_secs_f64(1.0 / self.params.rotation_hz)
     }
 
+    /// One sweep in this many is delivered to the stack: `round(rotation_hz / frame_rate_hz)`
+    /// (2 for the OPV2V defaults, 20 Hz rotation and 10 Hz frames).
+    pub fn sweeps_per_frame(&self) -> u32 {
+        ((self.params.rotation_hz / self.params.frame_rate_hz).round() as u32).max(1)
+    }
+
     /// Pose of a LiDAR mounted `mount_height_m` above the ground at the vehicle's pose.
     pub fn mounted_pose(&self, vehicle: Pose2, ground_z_m: f64) -> Pose3 {
         Pose3::new(vehicle, ground_z_m + self.params.mount_height_m)

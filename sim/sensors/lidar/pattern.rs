@@ -96,6 +96,12 @@ fn validate(p: &LidarParams) -> Result<(), SensorError> {
         p.points_per_second,
         "a positive rate [1/s]",
     )?;
+    check(
+        p.frame_rate_hz.is_finite() && p.frame_rate_hz > 0.0 && p.frame_rate_hz <= p.rotation_hz,
+        "frame_rate_hz",
+        p.frame_rate_hz,
+        "a positive rate [Hz] at most rotation_hz",
+    )?;
     let cols = p.points_per_second / (p.rotation_hz * p.channels as f64);
     check(cols <= 1e6, "points_per_second", p.points_per_second, "at most 1e6 columns a sweep")?;
     check(
