@@ -152,32 +152,40 @@ impl Lidar {
         let s_lim = self.pattern.s_max.iter().fold(0.0f64, |a, &b| a.max(b));
         for j in 0..cols {
             if j % per_slice == 0 {
-                let mid = (j + (per_slice.min(cols - j) - 1) / 2) as f64;
-                let t = start + SimDuration::from_secs_f64(mid * self.pattern.column_dt_s);
+                // Vehicles of this slice, frozen at its middle column's time.
+                let mid = j + (per_slice.min(cols - j) - 1) / 2;
+                let t = start + SimDuration::from_secs_f64(self.pattern.column_time_s(mid));
                 let p = ctx.sensor_pose(t).pose2;
-                vehicles::prepare(
-                    &ctx.dynamic_boxes(t),
-                    ctx.ego_vehicle_id(),
-                    [p.x_m, p.y_m],
-                    &mut boxes,
-                );
+                let ego = ctx.ego_vehicle_id();
+                vehicles::prepare(&ctx.dynamic_boxes(t), ego, [p.x_m, p.y_m], &mut boxes);
             }
-            let t = start + SimDuration::from_secs_f64(self.pattern.column_time_s(j));
-            let pose = ctx.sensor_pose(t);
-            let (sy, cy) = pose.pose2.yaw_rad.sin_cos();
-            let (ca, sa) = (self.pattern.cos_az[j], self.pattern.sin_az[j]);
-            let ray = ColumnRay {
-                o: [pose.pose2.x_m, pose.pose2.y_m],
-                u: [cy * ca - sy * sa, sy * ca + cy * sa],
-                z0: pose.z_m,
-                s_lim,
-            };
+            let ray = self.column_ray(ctx, start, j, s_lim);
             scratch.gather(index, &boxes, &ray);
             self.cast_column(index, j, &ray, &scratch.spans, rng, out);
         }
     }
 
-    /// Resolves every channel of column `j` against the ground and the column's spans.
+    /// The world 2D ray of column `j`, from the sensor pose at the column's firing time.
+    fn column_ray(
+        &self,
+        ctx: &impl SweepContext,
+        start: SimTime,
+        j: usize,
+        s_lim: f64,
+    ) -> ColumnRay {
+        let t = start + SimDuration::from_secs_f64(self.pattern.column_time_s(j));
+        let pose = ctx.sensor_pose(t);
+        let (sy, cy) = pose.pose2.yaw_rad.sin_cos();
+        let (ca, sa) = (self.pattern.cos_az[j], self.pattern.sin_az[j]);
+        ColumnRay {
+            o: [pose.pose2.x_m, pose.pose2.y_m],
+            u: [cy * ca - sy * sa, sy * ca + cy * sa],
+            z0: pose.z_m,
+            s_lim,
+        }
+    }
+
+    /// Resolves every channel of column `j`, then applies dropout and range noise.
     fn cast_column<R: Rng + ?Sized>(
         &self,
         index: &StaticIndex,
@@ -190,41 +198,16 @@ impl Lidar {
         let p = &self.pattern;
         let (ca, sa) = (p.cos_az[j], p.sin_az[j]);
         let time_offset_s = p.column_time_s(j) as f32;
-        let ground = index.ground_z_m;
         for ch in 0..p.channels() {
             let beam = Beam { tan_el: p.tan_el[ch], cos_el: p.cos_el[ch], sin_el: p.sin_el[ch] };
-            let mut best = p.s_max[ch];
-            let mut hit: Option<(PointLabel, f32, f32)> = None;
-            if beam.tan_el < 0.0 && ray.z0 > ground {
-                let s = (ground - ray.z0) / beam.tan_el;
-                if s <= best {
-                    best = s;
-                    hit = Some((
-                        PointLabel::Ground,
-                        index.ground_reflectivity,
-                        beam.sin_el.abs() as f32,
-                    ));
-                }
-            }
-            for sp in spans {
-                if sp.s_in >= best {
-                    break;
-                }
-                if let Some((s, cos)) = sp.hit(ray.z0, &beam) {
-                    if s < best {
-                        best = s;
-                        hit = Some((sp.label, sp.reflectivity, cos));
-                    }
-                }
-            }
             out.stats.rays_cast += 1;
-            let Some((label, reflectivity, cos)) = hit else { continue };
+            let Some(hit) = first_hit(index, ray, spans, &beam, p.s_max[ch]) else { continue };
             out.stats.hits += 1;
             if self.dropout.is_some_and(|d| d.sample(rng)) {
                 out.stats.dropped += 1;
                 continue;
             }
-            let mut range_m = best / beam.cos_el;
+            let mut range_m = hit.s / beam.cos_el;
             if self.params.range_noise_m > 0.0 {
                 let n: f64 = StandardNormal.sample(rng);
                 range_m = (range_m + self.params.range_noise_m * n).max(0.0);
@@ -234,12 +217,55 @@ impl Lidar {
                 x_m: (h * ca) as f32,
                 y_m: (h * sa) as f32,
                 z_m: (range_m * beam.sin_el) as f32,
-                intensity: (reflectivity * cos).clamp(0.0, 1.0),
+                intensity: (hit.reflectivity * hit.cos_incidence).clamp(0.0, 1.0),
                 time_offset_s,
             });
-            out.labels.push(label);
+            out.labels.push(hit.label);
         }
     }
+}
+
+/// The nearest surface a beam meets: horizontal distance [m], what it is, how it reflects.
+struct Hit {
+    s: f64,
+    label: PointLabel,
+    reflectivity: f32,
+    cos_incidence: f32,
+}
+
+/// The nearest of the ground and the column's spans (sorted by `s_in`) within `s_max`.
+#[inline]
+fn first_hit(
+    index: &StaticIndex,
+    ray: &ColumnRay,
+    spans: &[Span],
+    beam: &Beam,
+    s_max: f64,
+) -> Option<Hit> {
+    let mut best: Option<Hit> = None;
+    let mut best_s = s_max;
+    if beam.tan_el < 0.0 && ray.z0 > index.ground_z_m {
+        let s = (index.ground_z_m - ray.z0) / beam.tan_el;
+        if s <= best_s {
+            best_s = s;
+            let cos_incidence = beam.sin_el.abs() as f32;
+            let reflectivity = index.ground_reflectivity;
+            best = Some(Hit { s, label: PointLabel::Ground, reflectivity, cos_incidence });
+        }
+    }
+    for sp in spans {
+        if sp.s_in >= best_s {
+            break;
+        }
+        if let Some((s, cos_incidence)) = sp.hit(ray.z0, beam) {
+            if s < best_s {
+                best_s = s;
+                let (label, reflectivity) = (sp.label, sp.reflectivity);
+                best = Some(Hit { s, label, reflectivity, cos_incidence });
+            }
+        }
+    }
+    best
 }
 
 /// One sweep with `params` (validated on each call; keep a [`Lidar`] to reuse the pattern).
