@@ -10,6 +10,8 @@ pub mod record;
 pub mod run;
 pub mod scenario;
 pub mod scene;
+pub mod sections;
 pub mod sensors;
+pub mod stack;
 pub mod sweep;
 pub mod world;

@@ -37,7 +37,10 @@ impl OutputConfig {
         let c: OutputConfig = from_section(t, "output")?;
         for (i, p) in c.plots.iter().enumerate() {
             if p.x.is_empty() || p.y.is_empty() {
-                return Err(SectionError::new(format!("output.plots[{i}]"), "x and y must name columns"));
+                return Err(SectionError::new(
+                    format!("output.plots[{i}]"),
+                    "x and y must name columns",
+                ));
             }
         }
         Ok(c)

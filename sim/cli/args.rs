@@ -4,7 +4,11 @@ use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
 #[derive(Debug, Parser)]
-#[command(name = "slammot", version, about = "Communication-efficient cooperative SLAMMOT simulator")]
+#[command(
+    name = "slammot",
+    version,
+    about = "Communication-efficient cooperative SLAMMOT simulator"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,

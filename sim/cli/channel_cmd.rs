@@ -2,7 +2,6 @@
 
 use super::args::ChannelArgs;
 use super::CliError;
-use crate::run::section::from_section;
 use crate::scenario::load_scenario;
 use slammot_channel::{link_budget, ChannelConfig};
 
@@ -10,12 +9,7 @@ pub fn run(a: ChannelArgs) -> Result<(), CliError> {
     let cfg: ChannelConfig = match &a.scenario {
         Some(p) => {
             let scn = load_scenario(p).map_err(|e| CliError::input(e.to_string()))?;
-            let c: ChannelConfig = from_section(&scn.channel, "channel")
-                .map_err(|e| CliError::input(format!("{}: {e}", p.display())))?;
-            c.validate().map_err(|e| {
-                CliError::input(format!("{}: key 'channel.{}': {}", p.display(), e.key, e.message))
-            })?;
-            c
+            scn.channel
         }
         None => ChannelConfig::default(),
     };
@@ -26,7 +20,9 @@ pub fn run(a: ChannelArgs) -> Result<(), CliError> {
     let text = match a.format.as_str() {
         "table" => slammot_channel::format_link_budget_table(&rows),
         "csv" => slammot_channel::format_link_budget_csv(&rows),
-        other => return Err(CliError::input(format!("--format: '{other}' is not one of table, csv"))),
+        other => {
+            return Err(CliError::input(format!("--format: '{other}' is not one of table, csv")))
+        }
     };
     print!("{text}");
     Ok(())

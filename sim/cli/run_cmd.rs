@@ -25,7 +25,10 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         let again = RunOptions { out_dir: None, record: None, ..opts };
         let second = run_scenario(&scn, &again).map_err(|e| CliError::failed(e.to_string()))?;
         if second.event_digest == first.event_digest {
-            println!("deterministic: the second run gave the same event log ({} events)", second.events);
+            println!(
+                "deterministic: the second run gave the same event log ({} events)",
+                second.events
+            );
         } else {
             let a = first.records.unwrap_or_default();
             let b = second.records.unwrap_or_default();

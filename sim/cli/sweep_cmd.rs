@@ -2,7 +2,7 @@
 
 use super::args::{PlotArgs, SweepArgs};
 use super::CliError;
-use crate::output::{OutputConfig, PlotSpec};
+use crate::output::PlotSpec;
 use crate::run::{run as run_scenario, RunOptions};
 use crate::scenario::parse_scenario_with_overrides;
 use crate::sweep::{self, ExecOptions, Metrics, RunSpec, Runner};
@@ -37,9 +37,9 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
     let source = read_source(&a.scenario)?;
     let scn = parse_scenario_with_overrides(&source, &file_name, &[])
         .map_err(|e| CliError::input(e.to_string()))?;
-    let output = OutputConfig::from_table(&scn.output)
-        .map_err(|e| CliError::input(format!("{file_name}: {e}")))?;
-    let raw: toml::Table = toml::from_str(&source).map_err(|e| CliError::input(format!("{file_name}: {e}")))?;
+    let output = scn.output.clone();
+    let raw: toml::Table =
+        toml::from_str(&source).map_err(|e| CliError::input(format!("{file_name}: {e}")))?;
     let mut spec = sweep::parse_sweep(&scn.sweep, &file_name, &source)
         .map_err(|e| CliError::input(e.to_string()))?;
     if !spec.seeds_given {
@@ -48,11 +48,22 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
     let plan = spec
         .plan(&scn.scenario.name, &sweep::scenario_hash(&raw))
         .map_err(|e| CliError::input(e.to_string()))?;
-    let shard = a.shard.as_deref().map(sweep::parse_shard).transpose().map_err(|e| CliError::input(e.to_string()))?;
+    let shard = a
+        .shard
+        .as_deref()
+        .map(sweep::parse_shard)
+        .transpose()
+        .map_err(|e| CliError::input(e.to_string()))?;
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&scn.scenario.name));
-    let opts = ExecOptions { jobs: a.jobs.unwrap_or(0), shard, progress: !a.quiet, ..ExecOptions::default() };
+    let opts = ExecOptions {
+        jobs: a.jobs.unwrap_or(0),
+        shard,
+        progress: !a.quiet,
+        ..ExecOptions::default()
+    };
     let runner = ScenarioRunner { source, file_name };
-    let summary = sweep::execute(&plan, &runner, &out, &opts).map_err(|e| CliError::failed(e.to_string()))?;
+    let summary =
+        sweep::execute(&plan, &runner, &out, &opts).map_err(|e| CliError::failed(e.to_string()))?;
     println!(
         "{}: {} runs selected, {} skipped (already done), {} executed, {} ok, {} failed",
         scn.scenario.name,
@@ -65,7 +76,8 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
     for f in &summary.failures {
         eprintln!("run {} ({}, seed {}) failed: {}", f.index, f.run_id, f.seed, f.error);
     }
-    if let Some(csv) = &summary.results_csv {
+    let csv = &summary.results_csv;
+    if csv.exists() {
         println!("results: {}", csv.display());
         if shard.is_none() {
             draw_plots(csv, &output.plots, &out)?;
@@ -74,7 +86,10 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
     if summary.failures.is_empty() {
         Ok(())
     } else {
-        Err(CliError::failed(format!("{} runs failed (recorded in results.csv)", summary.failures.len())))
+        Err(CliError::failed(format!(
+            "{} runs failed (recorded in results.csv)",
+            summary.failures.len()
+        )))
     }
 }
 

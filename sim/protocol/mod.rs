@@ -23,4 +23,6 @@ mod envelope;
 
 pub use beacon::{Beacon, BEACON_PATH_POINTS};
 pub use crc32::crc32;
-pub use envelope::{decode, encode, DecodeError, Envelope, MessageKind, HEADER_BYTES, TRAILER_BYTES};
+pub use envelope::{
+    decode, encode, DecodeError, Envelope, MessageKind, HEADER_BYTES, TRAILER_BYTES,
+};

@@ -18,6 +18,8 @@ pub struct CavState {
     pub path_history: VecDeque<[f64; 2]>,
     /// Encoded raw sweep waiting for its processing time to elapse.
     pub pending_raw: Option<(u64, Arc<Vec<u8>>)>,
+    /// Sweep waiting for the front end: stamp, true pose at the stamp, cloud.
+    pub pending_cloud: Option<(u64, slammot_algos::Pose2, Arc<slammot_algos::PointCloud>)>,
 }
 
 impl CavState {
@@ -32,6 +34,7 @@ impl CavState {
             seq: 0,
             path_history: VecDeque::new(),
             pending_raw: None,
+            pending_cloud: None,
         }
     }
 

@@ -2,21 +2,22 @@
 
 use super::cav::CavState;
 use super::events::Event;
-use super::messages::MessagesConfig;
-use crate::sweep::Metrics;
+use super::outcomes::Outcomes;
 use super::outputs::{Outputs, SensorLog};
 use super::radio::RadioGeometry;
 use super::section::SectionError;
-use crate::kernel::{EventLog, EventQueue, EventRecord, RngStreams, SimDuration, SimTime};
-use crate::protocol::{self, Beacon, MessageKind, BEACON_PATH_POINTS};
+use crate::kernel::{
+    stream_seed, EventLog, EventQueue, EventRecord, RngStreams, SimDuration, SimTime,
+};
 use crate::record::Recorder;
 use crate::scenario::Scenario;
-use crate::sensors::{self, StaticIndex};
+use crate::sensors::{Gnss, Lidar, Odometry, StaticIndex};
+use crate::stack::{Evaluation, PerceptionStack, PoseBelief};
+use crate::sweep::Metrics;
 use crate::world::World;
 use rand::Rng;
-use slammot_channel::{AccessCategory, ChannelConfig, ChannelEvent, Destination, Medium};
+use slammot_channel::{ChannelEvent, Medium};
 use std::path::PathBuf;
-use std::sync::Arc;
 use thiserror::Error;
 
 /// How to run.
@@ -44,6 +45,7 @@ pub struct RunOutcome {
     pub metrics: Metrics,
 }
 
+/// Why a run stopped. All are fatal for the run; outputs already written stay.
 #[derive(Debug, Error)]
 pub enum RunError {
     #[error("{file}: {err}")]
@@ -58,53 +60,24 @@ pub enum RunError {
     Record(String),
 }
 
+pub(super) fn rec_err(e: impl std::fmt::Display) -> RunError {
+    RunError::Record(e.to_string())
+}
+
 /// Runs a scenario to its end.
 pub fn run(scn: &Scenario, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     let seed = opts.seed.unwrap_or(scn.scenario.seed);
-    let section_err = |err| RunError::Section { file: scn.file_name.clone(), err };
-    let messages = MessagesConfig::from_table(&scn.messages).map_err(section_err)?;
-    let channel_cfg = channel_config(&scn.channel).map_err(section_err)?;
     let world = World::new(scn).map_err(|e| RunError::World(e.to_string()))?;
-    let index = StaticIndex::new(world.static_scene()).map_err(|e| RunError::Sensors(e.to_string()))?;
-    let streams = RngStreams::new(seed);
-    let cav_ids = world.cav_ids();
-    let medium = Medium::new(&channel_cfg, cav_ids.len(), crate::kernel::stream_seed(seed, 0, "channel"))
-        .map_err(|e| section_err(SectionError::new(format!("channel.{}", e.key), e.message)))?;
-    let cavs: Vec<CavState> = cav_ids
-        .iter()
-        .map(|&v| CavState::new(&streams, v, world.vehicles()[v].name.clone()))
-        .collect();
-    let mut recorder = match &opts.record {
-        Some(p) => Some(Recorder::create(p).map_err(|e| RunError::Record(e.to_string()))?),
-        None => None,
-    };
-    if let Some(r) = recorder.as_mut() {
-        r.static_scene(0, world.static_scene(), &world.lane_polylines(1.0))
-            .map_err(|e| RunError::Record(e.to_string()))?;
-    }
-    let mut sim = Sim {
-        scn,
-        world: &world,
-        index: &index,
-        messages,
-        medium,
-        queue: EventQueue::new(),
-        log: EventLog::new(opts.keep_event_records),
-        vehicle_of_node: cav_ids.clone(),
-        cavs,
-        outputs: Outputs::new(),
-        sensor_log: SensorLog::default(),
-        recorder,
-        end: SimTime::ZERO + SimDuration::from_secs_f64(scn.scenario.duration_s),
-    };
-    sim.schedule_initial(&streams);
+    let index =
+        StaticIndex::new(world.static_scene()).map_err(|e| RunError::Sensors(e.to_string()))?;
+    let mut sim = Sim::new(scn, &world, &index, seed, opts)?;
     sim.run_loop(opts.progress)?;
     let metrics = sim.metrics();
     if let Some(dir) = &opts.out_dir {
         sim.write_outputs(dir, seed, &metrics)?;
     }
     if let Some(r) = sim.recorder.take() {
-        r.finish().map_err(|e| RunError::Record(e.to_string()))?;
+        r.finish().map_err(rec_err)?;
     }
     Ok(RunOutcome {
         seed,
@@ -115,30 +88,92 @@ pub fn run(scn: &Scenario, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     })
 }
 
-fn channel_config(t: &toml::Table) -> Result<ChannelConfig, SectionError> {
-    let c: ChannelConfig = super::section::from_section(t, "channel")?;
-    c.validate().map_err(|e| SectionError::new(format!("channel.{}", e.key), e.message))?;
-    Ok(c)
-}
-
 pub(super) struct Sim<'a> {
     pub scn: &'a Scenario,
     pub world: &'a World,
     pub index: &'a StaticIndex,
-    pub messages: MessagesConfig,
     pub medium: Medium,
     pub queue: EventQueue<Event>,
     pub log: EventLog,
     pub vehicle_of_node: Vec<usize>,
     pub cavs: Vec<CavState>,
+    pub lidar: Lidar,
+    pub gnss: Gnss,
+    pub odometry: Vec<Odometry>,
+    pub stack: PerceptionStack,
+    pub belief: PoseBelief,
+    pub eval: Evaluation,
     pub outputs: Outputs,
+    pub outcomes: Outcomes,
     pub sensor_log: SensorLog,
     pub recorder: Option<Recorder<std::io::BufWriter<std::fs::File>>>,
     pub end: SimTime,
 }
 
-impl Sim<'_> {
-    fn period(hz: f64) -> SimDuration {
+impl<'a> Sim<'a> {
+    fn new(
+        scn: &'a Scenario,
+        world: &'a World,
+        index: &'a StaticIndex,
+        seed: u64,
+        opts: &RunOptions,
+    ) -> Result<Self, RunError> {
+        let section_err = |err| RunError::Section { file: scn.file_name.clone(), err };
+        let sensor_err = |e: crate::sensors::SensorError| RunError::Sensors(e.to_string());
+        let streams = RngStreams::new(seed);
+        let cav_ids = world.cav_ids();
+        let medium = Medium::new(&scn.channel, cav_ids.len(), stream_seed(seed, 0, "channel"))
+            .map_err(|e| section_err(SectionError::new(format!("channel.{}", e.key), e.message)))?;
+        let mut cavs: Vec<CavState> = cav_ids
+            .iter()
+            .map(|&v| CavState::new(&streams, v, world.vehicles()[v].name.clone()))
+            .collect();
+        let odometry = cavs
+            .iter_mut()
+            .map(|c| Odometry::new(scn.sensors.odometry.clone(), &mut c.odom_rng))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(sensor_err)?;
+        let names: Vec<String> = cavs.iter().map(|c| c.name.clone()).collect();
+        let sizes: Vec<[f64; 2]> = cav_ids
+            .iter()
+            .map(|&v| [world.vehicles()[v].length_m, world.vehicles()[v].width_m])
+            .collect();
+        let stack = super::perception_glue::build_stack(scn, &names, sizes).map_err(section_err)?;
+        let egos: Vec<u32> = (0..cavs.len() as u32).filter(|&i| stack.is_ego[i as usize]).collect();
+        let frame_ns = SimDuration::from_secs_f64(1.0 / scn.sensors.lidar.frame_rate_hz).0;
+        let mut recorder = match &opts.record {
+            Some(p) => Some(Recorder::create(p).map_err(rec_err)?),
+            None => None,
+        };
+        if let Some(r) = recorder.as_mut() {
+            r.static_scene(0, world.static_scene(), &world.lane_polylines(1.0)).map_err(rec_err)?;
+        }
+        let mut sim = Sim {
+            scn,
+            world,
+            index,
+            medium,
+            queue: EventQueue::new(),
+            log: EventLog::new(opts.keep_event_records),
+            vehicle_of_node: cav_ids.clone(),
+            lidar: Lidar::new(scn.sensors.lidar.clone()).map_err(sensor_err)?,
+            gnss: Gnss::new(scn.sensors.gnss.clone()).map_err(sensor_err)?,
+            odometry,
+            belief: PoseBelief::new(scn.perception.pose_noise(), &streams, &cav_ids),
+            eval: Evaluation::new(frame_ns, egos),
+            stack,
+            cavs,
+            outputs: Outputs::new(),
+            outcomes: Outcomes::default(),
+            sensor_log: SensorLog::default(),
+            recorder,
+            end: SimTime::ZERO + SimDuration::from_secs_f64(scn.scenario.duration_s),
+        };
+        sim.schedule_initial(&streams);
+        Ok(sim)
+    }
+
+    pub fn period(hz: f64) -> SimDuration {
         SimDuration::from_secs_f64(1.0 / hz)
     }
 
@@ -152,8 +187,8 @@ impl Sim<'_> {
             self.queue.schedule(phase(p.lidar.frame_rate_hz), Event::LidarSweep { cav });
             self.queue.schedule(phase(p.gnss.rate_hz), Event::Gnss { cav });
             self.queue.schedule(phase(p.odometry.rate_hz), Event::Odometry { cav });
-            if self.messages.beacons {
-                self.queue.schedule(phase(self.messages.beacon_rate_hz), Event::Beacon { cav });
+            if self.scn.messages.beacons {
+                self.queue.schedule(phase(self.scn.messages.beacon_rate_hz), Event::Beacon { cav });
             }
         }
         self.queue.schedule(SimTime::ZERO, Event::GroundTruth);
@@ -189,25 +224,52 @@ impl Sim<'_> {
 
     fn on_channel_event(&mut self, e: ChannelEvent) {
         match e {
-            ChannelEvent::Delivered { msg, src, receiver, t_ns, payload, .. } => {
-                let verdict = match protocol::decode(&payload) {
+            ChannelEvent::Delivered { msg, src, receiver, t_ns, latency_ns, payload, tag } => {
+                let what = match crate::protocol::decode(&payload) {
                     Ok(env) => {
                         self.outputs.delivered(env.kind, payload.len());
-                        format!("ok {}", env.kind.name())
+                        self.outcomes.delivered(tag, latency_ns);
+                        let verdict = self.deliver(SimTime(t_ns), receiver as usize, &env);
+                        format!("ok {} {verdict}", env.kind.name())
                     }
                     Err(err) => {
                         self.outputs.rejected(err.reason());
+                        self.outcomes.lost(tag, 1);
                         format!("rejected {}", err.reason())
                     }
                 };
-                let what = format!("rx msg{} {src}->{receiver} {verdict}", msg.0);
-                self.log.record(SimTime(t_ns), u64::MAX, what);
+                self.log.record(
+                    SimTime(t_ns),
+                    u64::MAX,
+                    format!("rx msg{} {src}->{receiver} {what}", msg.0),
+                );
             }
-            ChannelEvent::Dropped { msg, src, receiver, t_ns, reason, .. } => {
+            ChannelEvent::Dropped { msg, src, receiver, t_ns, reason, tag } => {
+                let lost = match receiver {
+                    Some(_) if reason == slammot_channel::DropReason::OutOfRange => 0,
+                    Some(_) => 1,
+                    None => self.receivers_in_range(src as usize, SimTime(t_ns)),
+                };
+                self.outcomes.lost(tag, lost);
                 let to = receiver.map_or("*".to_string(), |r| r.to_string());
-                self.log.record(SimTime(t_ns), u64::MAX, format!("drop msg{} {src}->{to} {reason:?}", msg.0));
+                self.log.record(
+                    SimTime(t_ns),
+                    u64::MAX,
+                    format!("drop msg{} {src}->{to} {reason:?}", msg.0),
+                );
             }
         }
+    }
+
+    /// Other CAVs within the configured communication range of `cav` at `t`.
+    fn receivers_in_range(&self, cav: usize, t: SimTime) -> u64 {
+        let pos = |c: usize| self.world.state(self.cavs[c].vehicle, t).map(|s| s.pose);
+        let Some(me) = pos(cav) else { return 0 };
+        (0..self.cavs.len())
+            .filter(|&c| c != cav)
+            .filter_map(pos)
+            .filter(|p| (p.x_m - me.x_m).hypot(p.y_m - me.y_m) <= self.scn.channel.range_m)
+            .count() as u64
     }
 
     fn handle(&mut self, now: SimTime, ev: Event) -> Result<(), RunError> {
@@ -217,103 +279,10 @@ impl Sim<'_> {
             Event::Odometry { cav } => self.on_odometry(now, cav),
             Event::Beacon { cav } => self.on_beacon(now, cav),
             Event::RawShareReady { cav, sweep_ns } => self.on_raw_ready(now, cav, sweep_ns),
+            Event::FrontEndReady { cav, sweep_ns } => self.on_front_end(now, cav, sweep_ns),
+            Event::SelectDeadline { cav, sweep_ns } => self.on_select(now, cav, sweep_ns),
+            Event::FuseDeadline { cav, sweep_ns } => self.on_fuse(now, cav, sweep_ns),
             Event::GroundTruth => self.on_ground_truth(now)?,
-        }
-        Ok(())
-    }
-
-    fn send(&mut self, now: SimTime, cav: usize, kind: MessageKind, stamp_ns: u64, payload: &[u8]) {
-        let seq = self.cavs[cav].next_seq();
-        let bytes = protocol::encode(kind, cav as u32, seq, stamp_ns, payload);
-        self.outputs.offered(kind, bytes.len());
-        let ac = if kind == MessageKind::Beacon { AccessCategory::Video } else { AccessCategory::BestEffort };
-        self.medium.send(now.0, cav as u32, Destination::Broadcast, Arc::new(bytes), ac, kind as u64);
-    }
-
-    fn on_beacon(&mut self, now: SimTime, cav: usize) {
-        self.queue.schedule(now + Self::period(self.messages.beacon_rate_hz), Event::Beacon { cav });
-        let v = self.cavs[cav].vehicle;
-        let Some(s) = self.world.state(v, now) else { return };
-        let info = &self.world.vehicles()[v];
-        let hist = &mut self.cavs[cav].path_history;
-        let mut path = [[0f32; 2]; BEACON_PATH_POINTS];
-        for (slot, p) in path.iter_mut().zip(hist.iter()) {
-            *slot = [(p[0] - s.pose.x_m) as f32, (p[1] - s.pose.y_m) as f32];
-        }
-        hist.push_front([s.pose.x_m, s.pose.y_m]);
-        hist.truncate(BEACON_PATH_POINTS);
-        let beacon = Beacon {
-            pose: s.pose,
-            speed_mps: s.speed_mps as f32,
-            yaw_rate_rps: s.yaw_rate_rps as f32,
-            accel_mps2: s.accel_mps2 as f32,
-            length_m: info.length_m as f32,
-            width_m: info.width_m as f32,
-            pose_cov: [0.0; 6],
-            path_history: path,
-        };
-        self.send(now, cav, MessageKind::Beacon, now.0, &beacon.encode());
-    }
-
-    fn on_lidar(&mut self, now: SimTime, cav: usize) -> Result<(), RunError> {
-        let lp = &self.scn.sensors.lidar;
-        self.queue.schedule(now + Self::period(lp.frame_rate_hz), Event::LidarSweep { cav });
-        let v = self.cavs[cav].vehicle;
-        if self.world.state(v, now).is_none() {
-            return Ok(());
-        }
-        let ctx = sensors::WorldSweepContext::new(self.world, v, lp.mount_height_m);
-        let sweep = sensors::sweep(self.index, lp, &ctx, now, &mut self.cavs[cav].lidar_rng)
-            .map_err(|e| RunError::Sensors(e.to_string()))?;
-        self.sensor_log.lidar(now, cav, &sweep);
-        if let Some(r) = self.recorder.as_mut() {
-            let name = &self.cavs[cav].name;
-            r.point_cloud(now.0, name, &sweep.cloud).map_err(|e| RunError::Record(e.to_string()))?;
-        }
-        if self.messages.raw_sharing {
-            let payload = slammot_algos::codec::encode_point_cloud(&sweep.cloud);
-            let ready = now
-                + SimDuration::from_secs_f64(1.0 / lp.rotation_hz)
-                + SimDuration::from_secs_f64(self.messages.raw_processing_ms * 1e-3);
-            self.cavs[cav].pending_raw = Some((now.0, Arc::new(payload)));
-            self.queue.schedule(ready, Event::RawShareReady { cav, sweep_ns: now.0 });
-        }
-        Ok(())
-    }
-
-    fn on_raw_ready(&mut self, now: SimTime, cav: usize, sweep_ns: u64) {
-        if let Some((stamp, payload)) = self.cavs[cav].pending_raw.take() {
-            if stamp == sweep_ns {
-                self.send(now, cav, MessageKind::RawCloud, stamp, &payload);
-            }
-        }
-    }
-
-    fn on_gnss(&mut self, now: SimTime, cav: usize) {
-        let gp = &self.scn.sensors.gnss;
-        self.queue.schedule(now + Self::period(gp.rate_hz), Event::Gnss { cav });
-        let v = self.cavs[cav].vehicle;
-        let Some(s) = self.world.state(v, now) else { return };
-        let fix = sensors::gnss_fix(gp, self.index, now, s.pose, &mut self.cavs[cav].gnss_rng);
-        self.sensor_log.gnss(cav, s.pose, &fix);
-    }
-
-    fn on_odometry(&mut self, now: SimTime, cav: usize) {
-        let op = &self.scn.sensors.odometry;
-        self.queue.schedule(now + Self::period(op.rate_hz), Event::Odometry { cav });
-        let v = self.cavs[cav].vehicle;
-        let Some(s) = self.world.state(v, now) else { return };
-        let truth = sensors::KinematicTruth { pose: s.pose, speed_mps: s.speed_mps, yaw_rate_rps: s.yaw_rate_rps };
-        let sample = sensors::odometry_sample(op, now, &truth, &mut self.cavs[cav].odom_rng);
-        self.sensor_log.odometry(cav, &truth, &sample);
-    }
-
-    fn on_ground_truth(&mut self, now: SimTime) -> Result<(), RunError> {
-        self.queue.schedule(now + Self::period(self.scn.sensors.lidar.frame_rate_hz), Event::GroundTruth);
-        self.outputs.ground_truth_times.push(now);
-        if let Some(r) = self.recorder.as_mut() {
-            super::outputs::record_frame(r, self.world, &self.vehicle_of_node, now)
-                .map_err(|e| RunError::Record(e.to_string()))?;
         }
         Ok(())
     }

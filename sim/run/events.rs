@@ -17,6 +17,12 @@ pub enum Event {
     /// The stack of CAV `cav` finished processing the sweep started at `sweep_ns` and hands
     /// the raw-sharing message to the radio.
     RawShareReady { cav: usize, sweep_ns: u64 },
+    /// The perception front end of CAV `cav` finished the sweep started at `sweep_ns`.
+    FrontEndReady { cav: usize, sweep_ns: u64 },
+    /// Ego `cav` selects among the handshake replies for its frame `sweep_ns`.
+    SelectDeadline { cav: usize, sweep_ns: u64 },
+    /// Ego `cav` fuses what arrived for its frame `sweep_ns` and evaluates it.
+    FuseDeadline { cav: usize, sweep_ns: u64 },
     /// Ground truth is sampled for the per-frame CSV and the recording.
     GroundTruth,
 }
@@ -28,7 +34,16 @@ impl fmt::Display for Event {
             Event::Gnss { cav } => write!(f, "gnss cav{cav}"),
             Event::Odometry { cav } => write!(f, "odometry cav{cav}"),
             Event::Beacon { cav } => write!(f, "beacon cav{cav}"),
-            Event::RawShareReady { cav, sweep_ns } => write!(f, "raw-share cav{cav} sweep={sweep_ns}"),
+            Event::RawShareReady { cav, sweep_ns } => {
+                write!(f, "raw-share cav{cav} sweep={sweep_ns}")
+            }
+            Event::FrontEndReady { cav, sweep_ns } => {
+                write!(f, "front-end cav{cav} sweep={sweep_ns}")
+            }
+            Event::SelectDeadline { cav, sweep_ns } => {
+                write!(f, "select cav{cav} sweep={sweep_ns}")
+            }
+            Event::FuseDeadline { cav, sweep_ns } => write!(f, "fuse cav{cav} sweep={sweep_ns}"),
             Event::GroundTruth => write!(f, "ground-truth"),
         }
     }

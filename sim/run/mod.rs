@@ -19,10 +19,14 @@
 
 mod cav;
 mod driver;
+mod handlers;
 pub mod messages;
+mod outcomes;
 mod outputs;
+mod perception_glue;
 mod radio;
 pub mod section;
+mod sensing;
 
 mod events;
 

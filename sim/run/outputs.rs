@@ -1,11 +1,12 @@
 //! What a run accumulates for its output folder, and the writing of it.
 
 use super::driver::{RunError, Sim};
-use crate::sweep::Metrics;
 use crate::kernel::SimTime;
 use crate::protocol::MessageKind;
 use crate::record::Recorder;
+use crate::scene::PointLabel;
 use crate::sensors::{GnssFix, KinematicTruth, LidarSweep, OdometrySample};
+use crate::sweep::Metrics;
 use crate::world::World;
 use slammot_algos::Pose2;
 use std::collections::BTreeMap;
@@ -75,12 +76,12 @@ impl SensorLog {
         self.lidar_rows.push(format!(
             "{:.6},{cav},{},{},{},{},{},{}",
             t.as_secs_f64(),
-            st.rays,
+            st.rays_cast,
             s.cloud.len(),
             st.dropped,
-            st.ground_hits,
-            st.static_hits,
-            st.vehicle_hits
+            s.labels.iter().filter(|l| matches!(l, PointLabel::Ground)).count(),
+            s.labels.iter().filter(|l| matches!(l, PointLabel::Static { .. })).count(),
+            s.labels.iter().filter(|l| matches!(l, PointLabel::Vehicle { .. })).count(),
         ));
     }
 
@@ -117,7 +118,12 @@ pub fn record_frame(
     for &v in cav_vehicles {
         if let Some(s) = world.state(v, t) {
             let name = &world.vehicles()[v].name;
-            r.transform(t.0, "world", &format!("cav/{name}/base"), slammot_algos::Pose3::new(s.pose, 0.0))?;
+            r.transform(
+                t.0,
+                "world",
+                &format!("cav/{name}/base"),
+                slammot_algos::Pose3::new(s.pose, 0.0),
+            )?;
         }
     }
     Ok(())
@@ -135,14 +141,16 @@ impl Sim<'_> {
     /// The run's metrics (what a sweep row holds).
     pub fn metrics(&self) -> Metrics {
         let mut m = Metrics::new();
-        let st = self.medium.stats();
-        st.add_metrics(&mut |k: &str, v: f64| m.insert(format!("channel_{k}"), v));
+        self.channel_metrics(&mut m);
+        self.outcomes.add_metrics(&mut m);
+        self.eval.add_metrics(&mut m, (self.end.0 / self.eval_frame_ns()) as u32);
         for kind in MessageKind::ALL {
             let (n_off, b_off) = self.outputs.offered.get(kind.name()).copied().unwrap_or_default();
             if n_off == 0 {
                 continue;
             }
-            let (n_del, b_del) = self.outputs.delivered.get(kind.name()).copied().unwrap_or_default();
+            let (n_del, b_del) =
+                self.outputs.delivered.get(kind.name()).copied().unwrap_or_default();
             m.insert(format!("{}_messages_offered", kind.name()), n_off as i64);
             m.insert(format!("{}_bytes_offered", kind.name()), b_off as i64);
             m.insert(format!("{}_messages_received", kind.name()), n_del as i64);
@@ -153,7 +161,8 @@ impl Sim<'_> {
         }
         let sweeps = self.sensor_log.lidar_sweeps.max(1) as f64;
         m.insert("lidar_points_per_sweep", self.sensor_log.lidar_points as f64 / sweeps);
-        let (se, n): (f64, u64) = (self.sensor_log.gnss_sq_err_m2.iter().sum(), self.sensor_log.gnss_count.iter().sum());
+        let (se, n): (f64, u64) =
+            (self.sensor_log.gnss_sq_err_m2.iter().sum(), self.sensor_log.gnss_count.iter().sum());
         if n > 0 {
             m.insert("gnss_rmse_m", (se / n as f64).sqrt());
         }
@@ -161,19 +170,27 @@ impl Sim<'_> {
     }
 
     pub fn write_outputs(&self, dir: &Path, seed: u64, metrics: &Metrics) -> Result<(), RunError> {
-        std::fs::create_dir_all(dir).map_err(|err| RunError::Io { path: dir.to_path_buf(), err })?;
-        write_file(dir, "config.toml", crate::provenance::resolved_config(self.scn, seed).as_bytes())?;
+        std::fs::create_dir_all(dir)
+            .map_err(|err| RunError::Io { path: dir.to_path_buf(), err })?;
+        write_file(
+            dir,
+            "config.toml",
+            crate::provenance::resolved_config(self.scn, seed).as_bytes(),
+        )?;
         let mut gt = Vec::new();
         crate::world::write_ground_truth_csv(self.world, &self.outputs.ground_truth_times, &mut gt)
             .map_err(|err| RunError::Io { path: dir.join("ground_truth.csv"), err })?;
         write_file(dir, "ground_truth.csv", &gt)?;
-        let mut lidar = String::from("t_s,cav,rays,points,dropped,ground_hits,static_hits,vehicle_hits\n");
+        let mut lidar =
+            String::from("t_s,cav,rays,points,dropped,ground_hits,static_hits,vehicle_hits\n");
         for r in &self.sensor_log.lidar_rows {
             lidar.push_str(r);
             lidar.push('\n');
         }
         write_file(dir, "lidar.csv", lidar.as_bytes())?;
-        let mut sensors = String::from("cav,name,gnss_fixes,gnss_rmse_m,odometry_samples,odometry_speed_mae_mps\n");
+        let mut sensors = String::from(
+            "cav,name,gnss_fixes,gnss_rmse_m,odometry_samples,odometry_speed_mae_mps\n",
+        );
         for (i, c) in self.cavs.iter().enumerate() {
             let g = self.sensor_log.gnss_count.get(i).copied().unwrap_or(0);
             let ge = self.sensor_log.gnss_sq_err_m2.get(i).copied().unwrap_or(0.0);
@@ -189,10 +206,11 @@ impl Sim<'_> {
         write_file(dir, "sensors.csv", sensors.as_bytes())?;
         let st = self.medium.stats();
         let mut links = Vec::new();
-        st.write_links_csv(&mut links).map_err(|err| RunError::Io { path: dir.join("channel_links.csv"), err })?;
+        slammot_channel::stats::write_links_csv(st, &mut links)
+            .map_err(|err| RunError::Io { path: dir.join("channel_links.csv"), err })?;
         write_file(dir, "channel_links.csv", &links)?;
         let mut overall = Vec::new();
-        st.write_overall_csv(&mut overall)
+        slammot_channel::stats::write_overall_csv(st, &mut overall)
             .map_err(|err| RunError::Io { path: dir.join("channel_overall.csv"), err })?;
         write_file(dir, "channel_overall.csv", &overall)?;
         write_file(dir, "metrics.csv", metrics_csv(metrics).as_bytes())?;
@@ -217,4 +235,27 @@ fn metrics_csv(m: &Metrics) -> String {
         s.push_str(&format!("{k},{}\n", v.to_cell()));
     }
     s
+}
+
+impl Sim<'_> {
+    fn eval_frame_ns(&self) -> u64 {
+        Self::period(self.scn.sensors.lidar.frame_rate_hz).0.max(1)
+    }
+
+    /// Radio-level figures: frames, busy ratios, corrupted deliveries, drops by reason.
+    fn channel_metrics(&self, m: &mut Metrics) {
+        let st = self.medium.stats();
+        let o = &st.overall;
+        m.insert("channel_frames_sent", o.frames_sent as i64);
+        m.insert("channel_frames_delivered", o.frames_delivered as i64);
+        m.insert("channel_air_busy_ratio", st.air_busy_ratio());
+        let n = self.cavs.len().max(1);
+        let cbr: f64 =
+            (0..self.cavs.len()).map(|i| st.channel_busy_ratio(i as u32)).sum::<f64>() / n as f64;
+        m.insert("channel_busy_ratio_mean", cbr);
+        m.insert("channel_corrupted_messages", st.corrupted_messages as i64);
+        for (reason, count) in &o.drops {
+            m.insert(format!("channel_drops_{}", reason.name()), *count as i64);
+        }
+    }
 }

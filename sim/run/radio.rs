@@ -45,7 +45,8 @@ impl Geometry for RadioGeometry<'_> {
         if cache.0 != t_ns {
             *cache = (t_ns, self.world.boxes_at(SimTime(t_ns)));
         }
-        let exclude = [self.vehicle_of_node[a as usize] as u32, self.vehicle_of_node[b as usize] as u32];
+        let exclude =
+            [self.vehicle_of_node[a as usize] as u32, self.vehicle_of_node[b as usize] as u32];
         match vehicles_on_segment(pa, pb, &cache.1, &exclude) {
             Some(h) => Obstruction::NlosVehicle { blocker_height_m: h },
             None => Obstruction::Los,

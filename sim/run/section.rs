@@ -24,7 +24,10 @@ impl fmt::Display for SectionError {
 }
 
 /// Deserializes `table` (the content of `[section]`) into `T`.
-pub fn from_section<T: DeserializeOwned>(table: &toml::Table, section: &str) -> Result<T, SectionError> {
+pub fn from_section<T: DeserializeOwned>(
+    table: &toml::Table,
+    section: &str,
+) -> Result<T, SectionError> {
     toml::Value::Table(table.clone()).try_into().map_err(|e: toml::de::Error| {
         let msg = e.message().to_string();
         let key = unknown_field_name(&msg)

@@ -93,6 +93,9 @@ pub fn parse_scenario_with_overrides(
     let mut checks = checks::Checks::default();
     let scenario = validate::scenario(&mut checks, &raw, file_name);
     if checks.problems.is_empty() {
+        checks.problems.extend(crate::sections::cross_check(&scenario));
+    }
+    if checks.problems.is_empty() {
         return Ok(scenario);
     }
     let mut issues: Vec<(usize, Issue)> = checks

@@ -14,10 +14,13 @@ pub struct RawScenario {
     pub traffic: RawTraffic,
     pub sensors: super::raw_sensors::RawSensors,
     pub channel: toml::Table,
+    pub messages: toml::Table,
     pub perception: toml::Table,
     pub slam: toml::Table,
     pub sweep: toml::Table,
     pub output: toml::Table,
+    /// Written by runs next to their resolved configuration; ignored when read back.
+    pub provenance: toml::Table,
 }
 
 /// `[scenario]`.

@@ -14,12 +14,17 @@ pub struct Scenario {
     pub world: WorldSpec,
     pub traffic: TrafficSpec,
     pub sensors: SensorParams,
+    /// `[channel]`: the radio (validated by `slammot_channel`).
+    pub channel: slammot_channel::ChannelConfig,
+    /// `[messages]`: beacons and raw sharing.
+    pub messages: crate::run::MessagesConfig,
+    /// `[perception]`: the cooperative-perception policy.
+    pub perception: crate::stack::PerceptionConfig,
+    /// `[output]`: plots of sweeps.
+    pub output: crate::output::OutputConfig,
     /// Pass-through tables, validated by their consumers.
-    pub channel: toml::Table,
-    pub perception: toml::Table,
     pub slam: toml::Table,
     pub sweep: toml::Table,
-    pub output: toml::Table,
 }
 
 /// `[scenario]`.

@@ -22,11 +22,12 @@ pub fn scenario(c: &mut Checks, r: &RawScenario, file_name: &str) -> Scenario {
         world,
         traffic,
         sensors: sensors(c, &r.sensors),
-        channel: r.channel.clone(),
-        perception: r.perception.clone(),
+        channel: section(c, crate::sections::channel(&r.channel)),
+        messages: section(c, crate::run::MessagesConfig::from_table(&r.messages)),
+        perception: section(c, crate::stack::PerceptionConfig::from_table(&r.perception)),
+        output: section(c, crate::output::OutputConfig::from_table(&r.output)),
         slam: r.slam.clone(),
         sweep: r.sweep.clone(),
-        output: r.output.clone(),
     }
 }
 
@@ -293,4 +294,12 @@ fn sensors(c: &mut Checks, s: &RawSensors) -> SensorParams {
             yaw_rate_bias_sigma_rps: o.yaw_rate_bias_sigma_rps,
         },
     }
+}
+
+/// A section validated by its consumer; on error the problem is recorded and defaults used.
+fn section<T: Default>(c: &mut Checks, r: Result<T, crate::run::section::SectionError>) -> T {
+    r.unwrap_or_else(|e| {
+        c.problems.push((e.key, e.message));
+        T::default()
+    })
 }

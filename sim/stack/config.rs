@@ -35,6 +35,9 @@ pub struct PerceptionConfig {
     pub max_age_ms: f64,
     /// Which CAVs evaluate detection as ego: `["all"]` or a list of CAV names.
     pub egos: Vec<String>,
+    /// `pr-selected` only: the CAVs to ask (chosen outside perception, e.g. by place
+    /// recognition).
+    pub pr_selected: Vec<String>,
 }
 
 impl Default for PerceptionConfig {
@@ -51,6 +54,7 @@ impl Default for PerceptionConfig {
             fusion_deadline_ms: 100.0,
             max_age_ms: 200.0,
             egos: vec!["all".into()],
+            pr_selected: Vec::new(),
         }
     }
 }
@@ -59,7 +63,10 @@ fn non_negative(key: &str, v: f64) -> Result<(), SectionError> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err(SectionError::new(format!("perception.{key}"), format!("must be a finite number >= 0, got {v}")))
+        Err(SectionError::new(
+            format!("perception.{key}"),
+            format!("must be a finite number >= 0, got {v}"),
+        ))
     }
 }
 
@@ -80,7 +87,10 @@ impl PerceptionConfig {
         }
         if let Some(b) = c.budget {
             if !b.is_finite() || b < 0.0 {
-                return Err(SectionError::new("perception.budget", format!("must be >= 0, got {b}")));
+                return Err(SectionError::new(
+                    "perception.budget",
+                    format!("must be >= 0, got {b}"),
+                ));
             }
         }
         non_negative("pose_sigma_xy_m", c.pose_sigma_xy_m)?;
@@ -99,13 +109,20 @@ impl PerceptionConfig {
             ));
         }
         if c.egos.is_empty() {
-            return Err(SectionError::new("perception.egos", "must list at least one CAV name, or [\"all\"]"));
+            return Err(SectionError::new(
+                "perception.egos",
+                "must list at least one CAV name, or [\"all\"]",
+            ));
         }
         Ok(c)
     }
 
     pub fn pose_noise(&self) -> PoseNoise {
-        PoseNoise { mode: self.pose, sigma_xy_m: self.pose_sigma_xy_m, sigma_yaw_deg: self.pose_sigma_yaw_deg }
+        PoseNoise {
+            mode: self.pose,
+            sigma_xy_m: self.pose_sigma_xy_m,
+            sigma_yaw_deg: self.pose_sigma_yaw_deg,
+        }
     }
 
     pub fn cooperates(&self) -> bool {

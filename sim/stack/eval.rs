@@ -5,7 +5,9 @@
 use crate::sweep::Metrics;
 use slammot_algos::{OrientedBox, Pose2};
 use slammot_reports::metrics::comm::{comm_volume, CommFrame, LinkTransfer};
-use slammot_reports::metrics::detection::{evaluate_detection, DetectionParams, FrameBoxes, GtBox, ScoredBox};
+use slammot_reports::metrics::detection::{
+    evaluate_detection, DetectionParams, FrameBoxes, GtBox, ScoredBox,
+};
 use std::collections::BTreeMap;
 
 /// One evaluated ego frame, kept for the per-frame exports.
@@ -40,7 +42,15 @@ impl Evaluation {
 
     /// A perception message handed to the radio at `t_ns`; `to` lists the CAVs it is meant
     /// for (every other CAV for a broadcast).
-    pub fn sent(&mut self, t_ns: u64, kind: &'static str, from: u32, to: &[u32], bytes: usize, cells: u64) {
+    pub fn sent(
+        &mut self,
+        t_ns: u64,
+        kind: &'static str,
+        from: u32,
+        to: &[u32],
+        bytes: usize,
+        cells: u64,
+    ) {
         let frame = (t_ns / self.frame_period_ns) as u32;
         *self.bytes_by_kind.entry(kind).or_default() += bytes as u64;
         let list = self.comm.entry(frame).or_default();
@@ -64,7 +74,8 @@ impl Evaluation {
             .iter()
             .map(|(b, s)| ScoredBox { bbox: b.transformed(&ego_true_pose), score: *s })
             .collect();
-        let ground_truth = ground_truth_world.into_iter().map(|(id, bbox)| GtBox { id, bbox }).collect();
+        let ground_truth =
+            ground_truth_world.into_iter().map(|(id, bbox)| GtBox { id, bbox }).collect();
         let frame = self.frames.len() as u32;
         let boxes = FrameBoxes { frame, ego_pose: ego_true_pose, detections, ground_truth };
         self.frames.push(EvaluatedFrame { ego, stamp_ns, boxes, fused_from });
@@ -82,7 +93,10 @@ impl Evaluation {
         let n = self.frames.len().max(1) as f64;
         m.insert("fused_neighbours_per_frame", fused as f64 / n);
         let frames: Vec<CommFrame> = (0..=last_frame)
-            .map(|f| CommFrame { frame: f, transfers: self.comm.get(&f).cloned().unwrap_or_default() })
+            .map(|f| CommFrame {
+                frame: f,
+                transfers: self.comm.get(&f).cloned().unwrap_or_default(),
+            })
             .collect();
         let mut sums: BTreeMap<&'static str, (f64, usize)> = BTreeMap::new();
         for &ego in &self.egos {
@@ -95,7 +109,10 @@ impl Evaluation {
             }
         }
         for (name, (sum, count)) in sums {
-            m.insert(name, if count == self.egos.len() && count > 0 { sum / count as f64 } else { f64::NAN });
+            m.insert(
+                name,
+                if count == self.egos.len() && count > 0 { sum / count as f64 } else { f64::NAN },
+            );
         }
         for (kind, bytes) in &self.bytes_by_kind {
             m.insert(format!("perception_{kind}_bytes"), *bytes as i64);

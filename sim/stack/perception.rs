@@ -20,8 +20,13 @@ use super::config::PerceptionConfig;
 use super::wire::{self, Prefix, BROADCAST};
 use crate::protocol::{Envelope, MessageKind};
 use slammot_algos::codec;
-use slammot_algos::perception::fusion::{fuse_boxes, fuse_received, merge_clouds, warp_mask, warp_values, FeatureFusion, Received as FusionInput};
-use slammot_algos::perception::selection::{Candidate, EgoView, Handshake, NeighbourView, Payload, Reply, SelectionPolicy};
+use slammot_algos::perception::fusion::{
+    fuse_boxes, fuse_received, merge_clouds, warp_mask, warp_values, FeatureFusion,
+    Received as FusionInput,
+};
+use slammot_algos::perception::selection::{
+    Candidate, EgoView, Handshake, NeighbourView, Payload, Reply, SelectionPolicy,
+};
 use slammot_algos::perception::{BevDetector, BevGrid, ClassicalBevDetector, Detection};
 use slammot_algos::{OrientedBox, Pose2};
 
@@ -55,6 +60,10 @@ pub struct PerceptionStack {
     pub is_ego: Vec<bool>,
     /// Sensor height above ground [m], for merging raw clouds.
     pub sensor_height_m: f64,
+    /// `pr-selected`: the CAVs to ask.
+    pub pr_ids: Vec<u32>,
+    /// Length and width of each CAV [m] (its own footprint, centred on its sensor).
+    pub ego_sizes_m: Vec<[f64; 2]>,
 }
 
 fn f64_le(b: &[u8]) -> Option<f64> {
@@ -67,23 +76,43 @@ impl PerceptionStack {
         self.detector.params.pillars.grid
     }
 
-    fn out(from: u32, to: Option<u32>, kind: MessageKind, prefix: Prefix, body: &[u8], cells: u64) -> Outgoing {
-        Outgoing { from, to, kind, stamp_ns: prefix.ego_stamp_ns, payload: wire::encode(&prefix, body), cells }
+    fn out(
+        from: u32,
+        to: Option<u32>,
+        kind: MessageKind,
+        prefix: Prefix,
+        body: &[u8],
+        cells: u64,
+    ) -> Outgoing {
+        Outgoing {
+            from,
+            to,
+            kind,
+            stamp_ns: prefix.ego_stamp_ns,
+            payload: wire::encode(&prefix, body),
+            cells,
+        }
     }
 
     /// The single-vehicle front end of `cav` finished its sweep.
     pub fn on_front_end(&mut self, cav: u32, frame: AgentFrame) -> Vec<Outgoing> {
         let c = cav as usize;
         let mut out = Vec::new();
-        let own = Prefix { target: BROADCAST, ego_stamp_ns: frame.stamp_ns, sender_pose: frame.believed };
-        if self.cfg.cooperates() && self.policy.handshake() == Handshake::None && self.cfg.policy != "pr-selected" {
+        let own =
+            Prefix { target: BROADCAST, ego_stamp_ns: frame.stamp_ns, sender_pose: frame.believed };
+        if self.cfg.cooperates()
+            && self.policy.handshake() == Handshake::None
+            && self.cfg.policy != "pr-selected"
+        {
             let view = NeighbourView {
                 features: &frame.front_end.features,
                 confidence: &frame.front_end.confidence,
                 dynamic: &frame.front_end.dynamic,
                 ego_request: None,
             };
-            if let Some(o) = self.payload_message(cav, None, own, &frame, &self.policy.payload(&view)) {
+            if let Some(o) =
+                self.payload_message(cav, None, own, &frame, &self.policy.payload(&view))
+            {
                 out.push(o);
             }
         }
@@ -106,7 +135,11 @@ impl PerceptionStack {
             }
         }
         if self.is_ego[c] {
-            let pending = EgoFrame { frame: frame.clone(), replies: Vec::new(), received: Default::default() };
+            let pending = EgoFrame {
+                frame: frame.clone(),
+                replies: Vec::new(),
+                received: Default::default(),
+            };
             self.agents[c].pending.insert(frame.stamp_ns, pending);
         }
         self.agents[c].prune_requests(frame.stamp_ns.saturating_sub(1_000_000_000));
@@ -115,22 +148,34 @@ impl PerceptionStack {
     }
 
     fn pr_targets(&self, cav: u32) -> Vec<u32> {
-        self.cfg.pr_selected_ids.iter().copied().filter(|&v| v != cav).collect()
+        self.pr_ids.iter().copied().filter(|&v| v != cav).collect()
     }
 
     /// Encodes what a neighbour sends for `payload`.
-    fn payload_message(&self, from: u32, to: Option<u32>, prefix: Prefix, f: &AgentFrame, payload: &Payload) -> Option<Outgoing> {
+    fn payload_message(
+        &self,
+        from: u32,
+        to: Option<u32>,
+        prefix: Prefix,
+        f: &AgentFrame,
+        payload: &Payload,
+    ) -> Option<Outgoing> {
         let fe = &f.front_end;
         let (kind, body, cells) = match payload {
             Payload::Nothing => return None,
-            Payload::RawPoints { keep_every } => (MessageKind::RawCloud, codec::encode_points(&f.cloud, *keep_every), 0),
+            Payload::RawPoints { keep_every } => {
+                (MessageKind::RawCloud, codec::encode_points(&f.cloud, *keep_every), 0)
+            }
             Payload::Boxes { min_score } => {
-                let kept: Vec<Detection> = fe.detections.iter().filter(|d| d.score >= *min_score).cloned().collect();
+                let kept: Vec<Detection> =
+                    fe.detections.iter().filter(|d| d.score >= *min_score).cloned().collect();
                 (MessageKind::Boxes, codec::encode_boxes(&kept), 0)
             }
-            Payload::FullFeatures => {
-                (MessageKind::Features, codec::encode_full_features(&fe.features), fe.features.num_cells() as u64)
-            }
+            Payload::FullFeatures => (
+                MessageKind::Features,
+                codec::encode_full_features(&fe.features),
+                fe.features.num_cells() as u64,
+            ),
             Payload::SparseFeatures { cells } => {
                 let m = fe.features.select_cells(cells);
                 (MessageKind::Features, codec::encode_sparse_features(&m), cells.len() as u64)
@@ -149,7 +194,9 @@ impl PerceptionStack {
         let sender = env.sender;
         match env.kind {
             MessageKind::PerceptionRequest => self.on_request(receiver, sender, prefix, body),
-            MessageKind::PerceptionReply => self.on_reply(receiver, sender, prefix, body).map(|_| Vec::new()),
+            MessageKind::PerceptionReply => {
+                self.on_reply(receiver, sender, prefix, body).map(|_| Vec::new())
+            }
             MessageKind::Features | MessageKind::Boxes | MessageKind::RawCloud => {
                 self.on_data(receiver, sender, env.kind, prefix, body).map(|_| Vec::new())
             }
@@ -157,7 +204,13 @@ impl PerceptionStack {
         }
     }
 
-    fn on_request(&mut self, me: u32, ego: u32, prefix: Prefix, body: &[u8]) -> Result<Vec<Outgoing>, String> {
+    fn on_request(
+        &mut self,
+        me: u32,
+        ego: u32,
+        prefix: Prefix,
+        body: &[u8],
+    ) -> Result<Vec<Outgoing>, String> {
         let Some(latest) = self.agents[me as usize].latest.clone() else { return Ok(Vec::new()) };
         let (round, rest) = body.split_first().ok_or("empty request")?;
         let key = (ego, prefix.ego_stamp_ns);
@@ -165,10 +218,16 @@ impl PerceptionStack {
             let (_, _, n_e) = codec::decode_quantized(rest).map_err(|e| e.to_string())?;
             let g = self.grid();
             if n_e.len() != g.num_cells() {
-                return Err(format!("request map of {} cells, grid has {}", n_e.len(), g.num_cells()));
+                return Err(format!(
+                    "request map of {} cells, grid has {}",
+                    n_e.len(),
+                    g.num_cells()
+                ));
             }
             let ego_in_me = latest.believed.between(&prefix.sender_pose);
-            self.agents[me as usize].requests.insert(key, warp_values(&g, &n_e, &g, &ego_in_me, 0.0));
+            self.agents[me as usize]
+                .requests
+                .insert(key, warp_values(&g, &n_e, &g, &ego_in_me, 0.0));
         }
         let request = self.agents[me as usize].requests.get(&key).cloned();
         let fe = &latest.front_end;
@@ -178,7 +237,8 @@ impl PerceptionStack {
             dynamic: &fe.dynamic,
             ego_request: request.as_deref(),
         };
-        let answer = Prefix { target: ego, ego_stamp_ns: prefix.ego_stamp_ns, sender_pose: latest.believed };
+        let answer =
+            Prefix { target: ego, ego_stamp_ns: prefix.ego_stamp_ns, sender_pose: latest.believed };
         let msg = if *round == 0 {
             let body = match self.policy.reply(&view) {
                 Some(Reply::MatchScore(s)) => [&[0u8][..], &s.to_le_bytes()].concat(),
@@ -192,7 +252,13 @@ impl PerceptionStack {
         Ok(msg.into_iter().collect())
     }
 
-    fn on_reply(&mut self, ego: u32, sender: u32, prefix: Prefix, body: &[u8]) -> Result<(), String> {
+    fn on_reply(
+        &mut self,
+        ego: u32,
+        sender: u32,
+        prefix: Prefix,
+        body: &[u8],
+    ) -> Result<(), String> {
         let g = self.grid();
         let agent = &mut self.agents[ego as usize];
         let Some(pending) = agent.pending.get_mut(&prefix.ego_stamp_ns) else { return Ok(()) };
@@ -213,22 +279,40 @@ impl PerceptionStack {
         Ok(())
     }
 
-    fn on_data(&mut self, ego: u32, sender: u32, kind: MessageKind, prefix: Prefix, body: &[u8]) -> Result<(), String> {
+    fn on_data(
+        &mut self,
+        ego: u32,
+        sender: u32,
+        kind: MessageKind,
+        prefix: Prefix,
+        body: &[u8],
+    ) -> Result<(), String> {
         if !self.is_ego[ego as usize] {
             return Ok(());
         }
         let content = match kind {
-            MessageKind::Features => Content::Features(codec::decode_features(body, &self.grid()).map_err(|e| e.to_string())?),
-            MessageKind::Boxes => Content::Boxes(codec::decode_boxes(body).map_err(|e| e.to_string())?),
+            MessageKind::Features => Content::Features(
+                codec::decode_features(body, &self.grid()).map_err(|e| e.to_string())?,
+            ),
+            MessageKind::Boxes => {
+                Content::Boxes(codec::decode_boxes(body).map_err(|e| e.to_string())?)
+            }
             _ => Content::Cloud(codec::decode_points(body).map_err(|e| e.to_string())?),
         };
         let agent = &mut self.agents[ego as usize];
         if prefix.target == BROADCAST {
-            let r = Received { sender_stamp_ns: prefix.ego_stamp_ns, sender_pose: prefix.sender_pose, content };
+            let r = Received {
+                sender_stamp_ns: prefix.ego_stamp_ns,
+                sender_pose: prefix.sender_pose,
+                content,
+            };
             agent.inbox.insert(sender, r);
         } else if let Some(p) = agent.pending.get_mut(&prefix.ego_stamp_ns) {
             let stamp = prefix.ego_stamp_ns;
-            p.received.insert(sender, Received { sender_stamp_ns: stamp, sender_pose: prefix.sender_pose, content });
+            p.received.insert(
+                sender,
+                Received { sender_stamp_ns: stamp, sender_pose: prefix.sender_pose, content },
+            );
         }
         Ok(())
     }
@@ -238,14 +322,29 @@ impl PerceptionStack {
         let Some(p) = self.agents[ego as usize].pending.get(&stamp_ns) else { return Vec::new() };
         let fe = &p.frame.front_end;
         let g = self.grid();
-        let view = EgoView { grid: &g, confidence: &fe.confidence, dynamic: &fe.dynamic, request: &fe.request };
+        let view = EgoView {
+            grid: &g,
+            confidence: &fe.confidence,
+            dynamic: &fe.dynamic,
+            request: &fe.request,
+        };
         let candidates: Vec<Candidate> =
             p.replies.iter().map(|(id, r)| Candidate { id: *id, reply: Some(r.clone()) }).collect();
-        let prefix = Prefix { target: BROADCAST, ego_stamp_ns: stamp_ns, sender_pose: p.frame.believed };
+        let prefix =
+            Prefix { target: BROADCAST, ego_stamp_ns: stamp_ns, sender_pose: p.frame.believed };
         self.policy
             .select(&view, &candidates)
             .into_iter()
-            .map(|to| Self::out(ego, Some(to), MessageKind::PerceptionRequest, Prefix { target: to, ..prefix }, &[1u8], 0))
+            .map(|to| {
+                Self::out(
+                    ego,
+                    Some(to),
+                    MessageKind::PerceptionRequest,
+                    Prefix { target: to, ..prefix },
+                    &[1u8],
+                    0,
+                )
+            })
             .collect()
     }
 
@@ -263,11 +362,11 @@ impl PerceptionStack {
         }
         inputs.sort_by_key(|(s, _)| *s);
         let fused_from: Vec<u32> = inputs.iter().map(|(s, _)| *s).collect();
-        let detections = self.fuse(&p.frame, &inputs);
+        let detections = self.fuse(ego, &p.frame, &inputs);
         Some(FusedFrame { frame: p.frame, detections, fused_from })
     }
 
-    fn fuse(&self, ego: &AgentFrame, inputs: &[(u32, Received)]) -> Vec<Detection> {
+    fn fuse(&self, cav: u32, ego: &AgentFrame, inputs: &[(u32, Received)]) -> Vec<Detection> {
         let rel = |r: &Received| ego.believed.between(&r.sender_pose);
         let feats: Vec<FusionInput> = inputs
             .iter()
@@ -294,13 +393,22 @@ impl PerceptionStack {
             let merged = merge_clouds(&ego.cloud, self.sensor_height_m, &clouds);
             self.detector.front_end(&merged).detections
         } else if !feats.is_empty() {
-            self.detector.decode(&fuse_received(&ego.front_end.features, &feats, self.fusion.as_ref()))
+            self.detector.decode(&fuse_received(
+                &ego.front_end.features,
+                &feats,
+                self.fusion.as_ref(),
+            ))
         } else {
             ego.front_end.detections.clone()
         };
         if !boxes.is_empty() {
             dets = fuse_boxes(&dets, &boxes, &self.detector.params.decoder);
         }
+        // Neighbours see the ego vehicle itself; a vehicle knows its own footprint and drops
+        // detections centred on it.
+        let [l, w] = self.ego_sizes_m.get(cav as usize).copied().unwrap_or([0.0, 0.0]);
+        let own = OrientedBox::new(0.0, 0.0, 0.0, l + 1.0, w + 1.0);
+        dets.retain(|d| !own.contains([d.bbox.x_m, d.bbox.y_m]));
         dets
     }
 }

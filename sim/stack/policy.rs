@@ -4,7 +4,11 @@ use slammot_algos::perception::selection::*;
 
 /// The policy named `name`, its budget set when given (otherwise the policy's default), and,
 /// for `pr-selected`, the vehicles to ask.
-pub fn build_policy(name: &str, budget: Option<f64>, pr_selected: Vec<AgentId>) -> Option<Box<dyn SelectionPolicy>> {
+pub fn build_policy(
+    name: &str,
+    budget: Option<f64>,
+    pr_selected: Vec<AgentId>,
+) -> Option<Box<dyn SelectionPolicy>> {
     macro_rules! with_budget {
         ($ty:ident, $params:ident) => {{
             let mut params = $params::default();
@@ -24,7 +28,8 @@ pub fn build_policy(name: &str, budget: Option<f64>, pr_selected: Vec<AgentId>) 
         "where2comm" => with_budget!(Where2comm, Where2commParams),
         "ce" => with_budget!(Ce, CeParams),
         "pr-selected" => {
-            let mut params = PrSelectedParams { selected: pr_selected, ..PrSelectedParams::default() };
+            let mut params =
+                PrSelectedParams { selected: pr_selected, ..PrSelectedParams::default() };
             if let Some(b) = budget {
                 params.budget = b;
             }

@@ -57,7 +57,11 @@ pub fn decode(bytes: &[u8]) -> Result<(Prefix, &[u8]), CodecError> {
     if !(pose.x_m.is_finite() && pose.y_m.is_finite() && pose.yaw_rad.is_finite()) {
         return Err(CodecError::invalid("perception prefix", "non-finite sender pose"));
     }
-    let prefix = Prefix { target: u32::from_le_bytes(t), ego_stamp_ns: u64::from_le_bytes(s), sender_pose: pose };
+    let prefix = Prefix {
+        target: u32::from_le_bytes(t),
+        ego_stamp_ns: u64::from_le_bytes(s),
+        sender_pose: pose,
+    };
     Ok((prefix, &bytes[PREFIX_BYTES..]))
 }
 

@@ -1,0 +1,133 @@
+//! Handlers of the sensor, beacon, raw-sharing and ground-truth events.
+
+use super::driver::{rec_err, RunError, Sim};
+use super::events::Event;
+use super::sensing::WorldSweepContext;
+use crate::kernel::{SimDuration, SimTime};
+use crate::protocol::{self, Beacon, MessageKind, BEACON_PATH_POINTS};
+use crate::sensors::KinematicTruth;
+use slammot_channel::{AccessCategory, Destination};
+use std::sync::Arc;
+
+impl Sim<'_> {
+    /// Wraps `payload` in the envelope and hands it to the radio.
+    pub fn send(
+        &mut self,
+        now: SimTime,
+        cav: usize,
+        to: Option<usize>,
+        kind: MessageKind,
+        stamp_ns: u64,
+        payload: &[u8],
+    ) -> usize {
+        let seq = self.cavs[cav].next_seq();
+        let bytes = protocol::encode(kind, cav as u32, seq, stamp_ns, payload);
+        let n = bytes.len();
+        self.outputs.offered(kind, n);
+        let ac = match kind {
+            MessageKind::Beacon => AccessCategory::Video,
+            MessageKind::RawCloud | MessageKind::Features => AccessCategory::BestEffort,
+            _ => AccessCategory::Voice,
+        };
+        let dst = to.map_or(Destination::Broadcast, |t| Destination::Unicast(t as u32));
+        self.medium.send(now.0, cav as u32, dst, Arc::new(bytes), ac, kind as u64);
+        n
+    }
+
+    pub fn on_beacon(&mut self, now: SimTime, cav: usize) {
+        self.queue
+            .schedule(now + Self::period(self.scn.messages.beacon_rate_hz), Event::Beacon { cav });
+        let v = self.cavs[cav].vehicle;
+        let Some(s) = self.world.state(v, now) else { return };
+        let info = &self.world.vehicles()[v];
+        let hist = &mut self.cavs[cav].path_history;
+        let mut path = [[0f32; 2]; BEACON_PATH_POINTS];
+        for (slot, p) in path.iter_mut().zip(hist.iter()) {
+            *slot = [(p[0] - s.pose.x_m) as f32, (p[1] - s.pose.y_m) as f32];
+        }
+        hist.push_front([s.pose.x_m, s.pose.y_m]);
+        hist.truncate(BEACON_PATH_POINTS);
+        let beacon = Beacon {
+            pose: s.pose,
+            speed_mps: s.speed_mps as f32,
+            yaw_rate_rps: s.yaw_rate_rps as f32,
+            accel_mps2: s.accel_mps2 as f32,
+            length_m: info.length_m as f32,
+            width_m: info.width_m as f32,
+            pose_cov: [0.0; 6],
+            path_history: path,
+        };
+        self.send(now, cav, None, MessageKind::Beacon, now.0, &beacon.encode());
+    }
+
+    pub fn on_lidar(&mut self, now: SimTime, cav: usize) -> Result<(), RunError> {
+        let lp = &self.scn.sensors.lidar;
+        self.queue.schedule(now + Self::period(lp.frame_rate_hz), Event::LidarSweep { cav });
+        let v = self.cavs[cav].vehicle;
+        let Some(start) = self.world.state(v, now) else { return Ok(()) };
+        let ctx = WorldSweepContext {
+            world: self.world,
+            vehicle: v,
+            sensor_z_m: self.index.ground_z_m() + lp.mount_height_m,
+            fallback: start.pose,
+        };
+        let sweep = self.lidar.sweep(self.index, &ctx, now, &mut self.cavs[cav].lidar_rng);
+        self.sensor_log.lidar(now, cav, &sweep);
+        if let Some(r) = self.recorder.as_mut() {
+            r.point_cloud(now.0, &self.cavs[cav].name, &sweep.cloud).map_err(rec_err)?;
+        }
+        let sweep_end = now + self.lidar.sweep_duration();
+        let cloud = Arc::new(sweep.cloud);
+        if self.scn.messages.raw_sharing {
+            let ready =
+                sweep_end + SimDuration::from_secs_f64(self.scn.messages.raw_processing_ms * 1e-3);
+            self.cavs[cav].pending_raw =
+                Some((now.0, Arc::new(slammot_algos::codec::encode_points(&cloud, 1))));
+            self.queue.schedule(ready, Event::RawShareReady { cav, sweep_ns: now.0 });
+        }
+        if self.stack.is_ego[cav] || self.stack.cfg.cooperates() {
+            let ready = sweep_end + SimDuration::from_secs_f64(self.stack.cfg.frontend_ms * 1e-3);
+            self.cavs[cav].pending_cloud = Some((now.0, start.pose, cloud));
+            self.queue.schedule(ready, Event::FrontEndReady { cav, sweep_ns: now.0 });
+        }
+        Ok(())
+    }
+
+    pub fn on_raw_ready(&mut self, now: SimTime, cav: usize, sweep_ns: u64) {
+        if let Some((stamp, payload)) = self.cavs[cav].pending_raw.take() {
+            if stamp == sweep_ns {
+                self.send(now, cav, None, MessageKind::RawCloud, stamp, &payload);
+            }
+        }
+    }
+
+    pub fn on_gnss(&mut self, now: SimTime, cav: usize) {
+        self.queue.schedule(now + self.gnss.period(), Event::Gnss { cav });
+        let v = self.cavs[cav].vehicle;
+        let Some(s) = self.world.state(v, now) else { return };
+        let fix =
+            self.gnss.fix(self.index, now, [s.pose.x_m, s.pose.y_m], &mut self.cavs[cav].gnss_rng);
+        self.sensor_log.gnss(cav, s.pose, &fix);
+    }
+
+    pub fn on_odometry(&mut self, now: SimTime, cav: usize) {
+        self.queue.schedule(now + self.odometry[cav].period(), Event::Odometry { cav });
+        let v = self.cavs[cav].vehicle;
+        let Some(s) = self.world.state(v, now) else { return };
+        let truth =
+            KinematicTruth { pose: s.pose, speed_mps: s.speed_mps, yaw_rate_rps: s.yaw_rate_rps };
+        let sample = self.odometry[cav].sample(now, &truth, &mut self.cavs[cav].odom_rng);
+        self.sensor_log.odometry(cav, &truth, &sample);
+    }
+
+    pub fn on_ground_truth(&mut self, now: SimTime) -> Result<(), RunError> {
+        self.queue
+            .schedule(now + Self::period(self.scn.sensors.lidar.frame_rate_hz), Event::GroundTruth);
+        self.outputs.ground_truth_times.push(now);
+        if let Some(r) = self.recorder.as_mut() {
+            super::outputs::record_frame(r, self.world, &self.vehicle_of_node, now)
+                .map_err(rec_err)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,69 @@
+//! Per message kind: deliveries and losses at the receivers that were in range, and the
+//! latencies of the deliveries (what "delivery ratio" and "latency p95" mean in the results).
+
+use crate::protocol::MessageKind;
+use crate::sweep::Metrics;
+use std::collections::BTreeMap;
+
+#[derive(Debug, Default, Clone)]
+pub struct KindOutcome {
+    pub delivered: u64,
+    /// Receivers in range that did not get the message (radio loss, deadline, budget, faults,
+    /// or a corrupted delivery rejected by the checksum).
+    pub lost: u64,
+    pub latencies_ns: Vec<u64>,
+}
+
+/// Outcomes by message kind (the channel tag is the kind's code).
+#[derive(Debug, Default)]
+pub struct Outcomes(pub BTreeMap<u64, KindOutcome>);
+
+impl Outcomes {
+    pub fn delivered(&mut self, tag: u64, latency_ns: u64) {
+        let e = self.0.entry(tag).or_default();
+        e.delivered += 1;
+        e.latencies_ns.push(latency_ns);
+    }
+
+    pub fn lost(&mut self, tag: u64, receivers: u64) {
+        self.0.entry(tag).or_default().lost += receivers;
+    }
+
+    /// `<kind>_delivery_ratio` and `<kind>_latency_p50/p95/p99_ms` per kind seen.
+    pub fn add_metrics(&self, m: &mut Metrics) {
+        for (tag, o) in &self.0 {
+            let name = MessageKind::from_u8(*tag as u8).map_or("unknown", MessageKind::name);
+            let total = o.delivered + o.lost;
+            let ratio = if total > 0 { o.delivered as f64 / total as f64 } else { f64::NAN };
+            m.insert(format!("{name}_delivery_ratio"), ratio);
+            let mut lat = o.latencies_ns.clone();
+            lat.sort_unstable();
+            for (q, label) in [(0.50, "p50"), (0.95, "p95"), (0.99, "p99")] {
+                m.insert(format!("{name}_latency_{label}_ms"), percentile_ms(&lat, q));
+            }
+        }
+    }
+}
+
+/// Nearest-rank percentile of sorted samples [ms]; NaN without samples.
+pub fn percentile_ms(sorted_ns: &[u64], q: f64) -> f64 {
+    if sorted_ns.is_empty() {
+        return f64::NAN;
+    }
+    let rank = ((q * sorted_ns.len() as f64).ceil() as usize).clamp(1, sorted_ns.len());
+    sorted_ns[rank - 1] as f64 * 1e-6
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nearest_rank() {
+        let v: Vec<u64> = (1..=100).map(|i| i * 1_000_000).collect();
+        assert_eq!(percentile_ms(&v, 0.5), 50.0);
+        assert_eq!(percentile_ms(&v, 0.95), 95.0);
+        assert_eq!(percentile_ms(&v, 1.0), 100.0);
+        assert!(percentile_ms(&[], 0.5).is_nan());
+    }
+}
