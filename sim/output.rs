@@ -2,6 +2,7 @@
 
 use crate::run::section::{from_section, SectionError};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// One plot drawn from `results.csv` after a sweep.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -11,17 +12,26 @@ pub struct PlotSpec {
     pub x: String,
     /// Column on the y axis (e.g. `ap_50`).
     pub y: String,
-    /// Column whose values give one line each (e.g. `policy`).
+    /// Column whose values give one line each (e.g. `series`).
     #[serde(default)]
     pub by: Option<String>,
+    /// Only rows whose columns have these values (e.g. `{ "channel.model" = "ideal" }`).
+    #[serde(default, rename = "where")]
+    pub filter: BTreeMap<String, String>,
 }
 
 impl PlotSpec {
     pub fn file_stem(&self) -> String {
-        match &self.by {
+        let mut s = match &self.by {
             Some(b) => format!("{}_vs_{}_by_{}", self.y, self.x, b),
             None => format!("{}_vs_{}", self.y, self.x),
+        };
+        for (k, v) in &self.filter {
+            s.push_str(&format!("_{k}-{v}"));
         }
+        s.chars()
+            .map(|c| if c.is_ascii_alphanumeric() || "-_.".contains(c) { c } else { '-' })
+            .collect()
     }
 }
 

@@ -6,6 +6,7 @@ use crate::output::PlotSpec;
 use crate::run::{run as run_scenario, RunOptions};
 use crate::scenario::parse_scenario_with_overrides;
 use crate::sweep::{self, ExecOptions, Metrics, RunSpec, Runner};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Runs one sweep point: the scenario with the run's overrides, at the run's seed.
@@ -93,10 +94,48 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
     }
 }
 
+/// Rows of `csv` whose columns match `filter`, written next to the plot.
+fn filtered_csv(
+    csv: &Path,
+    filter: &BTreeMap<String, String>,
+    out: &Path,
+) -> Result<PathBuf, String> {
+    let mut rdr = csv::Reader::from_path(csv).map_err(|e| e.to_string())?;
+    let headers = rdr.headers().map_err(|e| e.to_string())?.clone();
+    let mut cols = Vec::new();
+    for (k, v) in filter {
+        let i = headers.iter().position(|h| h == k).ok_or_else(|| {
+            format!("no column '{k}'; columns: {}", headers.iter().collect::<Vec<_>>().join(", "))
+        })?;
+        cols.push((i, v));
+    }
+    let mut w = csv::Writer::from_path(out).map_err(|e| e.to_string())?;
+    w.write_record(&headers).map_err(|e| e.to_string())?;
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| e.to_string())?;
+        if cols.iter().all(|(i, v)| rec.get(*i) == Some(v.as_str())) {
+            w.write_record(&rec).map_err(|e| e.to_string())?;
+        }
+    }
+    w.flush().map_err(|e| e.to_string())?;
+    Ok(out.to_path_buf())
+}
+
 fn draw_plots(csv: &Path, plots: &[PlotSpec], out: &Path) -> Result<(), CliError> {
     for p in plots {
         let stem = out.join(p.file_stem());
-        match slammot_reports::plot::plot_from_csv(csv, &p.x, &p.y, p.by.as_deref(), &stem) {
+        let source = if p.filter.is_empty() {
+            csv.to_path_buf()
+        } else {
+            match filtered_csv(csv, &p.filter, &stem.with_extension("csv")) {
+                Ok(f) => f,
+                Err(e) => {
+                    eprintln!("plot {} vs {} skipped: {e}", p.y, p.x);
+                    continue;
+                }
+            }
+        };
+        match slammot_reports::plot::plot_from_csv(&source, &p.x, &p.y, p.by.as_deref(), &stem) {
             Ok(files) => {
                 for f in files {
                     println!("plot: {}", f.display());
@@ -117,7 +156,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), CliError> {
 pub fn plot(a: PlotArgs) -> Result<(), CliError> {
     let stem = a.out.clone().unwrap_or_else(|| {
         let dir = a.csv.parent().map(Path::to_path_buf).unwrap_or_default();
-        dir.join(PlotSpec { x: a.x.clone(), y: a.y.clone(), by: a.by.clone() }.file_stem())
+        dir.join(
+            PlotSpec { x: a.x.clone(), y: a.y.clone(), by: a.by.clone(), filter: BTreeMap::new() }
+                .file_stem(),
+        )
     });
     let files = slammot_reports::plot::plot_from_csv(&a.csv, &a.x, &a.y, a.by.as_deref(), &stem)
         .map_err(|e| CliError::input(format!("{}: {e}", a.csv.display())))?;

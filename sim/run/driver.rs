@@ -245,8 +245,13 @@ impl<'a> Sim<'a> {
                 );
             }
             ChannelEvent::Dropped { msg, src, receiver, t_ns, reason, tag } => {
+                let absent = |r: u32| {
+                    self.world.state(self.vehicle_of_node[r as usize], SimTime(t_ns)).is_none()
+                };
                 let lost = match receiver {
                     Some(_) if reason == slammot_channel::DropReason::OutOfRange => 0,
+                    // A receiver that has left the scenario is not a lost delivery.
+                    Some(r) if reason == slammot_channel::DropReason::NodeDown && absent(r) => 0,
                     Some(_) => 1,
                     None => self.receivers_in_range(src as usize, SimTime(t_ns)),
                 };

@@ -45,7 +45,6 @@ fn unknown_field_name(msg: &str) -> Option<String> {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use crate::run::messages::MessagesConfig;
 
     #[test]
