@@ -67,7 +67,7 @@ impl Sim<'_> {
                 Some(t) => vec![t],
                 None => (0..self.cavs.len() as u32).filter(|&c| c != o.from).collect(),
             };
-            self.eval.sent(now.0, o.kind.name(), o.from, &to, n, o.cells);
+            self.eval.sent(now.0, o.from, &to, n, o.cells);
         }
     }
 

@@ -14,8 +14,8 @@ pub const POLICIES: [&str; 9] =
 pub struct PerceptionConfig {
     /// One of [`POLICIES`]. `none`: every CAV detects alone.
     pub policy: String,
-    /// The policy's budget knob (threshold, top-k or rate; see the policy); `nan` or absent:
-    /// the policy's default.
+    /// The policy's budget knob (threshold, top-k or rate; see the policy); absent: the
+    /// policy's default (filled in when the section is validated).
     pub budget: Option<f64>,
     /// Feature fusion: `attention`, `max` or `mean`.
     pub fusion: String,
@@ -86,13 +86,15 @@ impl PerceptionConfig {
             ));
         }
         if let Some(b) = c.budget {
-            if !b.is_finite() || b < 0.0 {
+            if b.is_nan() || b < 0.0 {
                 return Err(SectionError::new(
                     "perception.budget",
                     format!("must be >= 0, got {b}"),
                 ));
             }
         }
+        let mut c = c;
+        c.budget = c.budget.or_else(|| super::policy::default_budget(&c.policy));
         non_negative("pose_sigma_xy_m", c.pose_sigma_xy_m)?;
         non_negative("pose_sigma_yaw_deg", c.pose_sigma_yaw_deg)?;
         non_negative("frontend_ms", c.frontend_ms)?;

@@ -26,8 +26,6 @@ pub struct Evaluation {
     pub frames: Vec<EvaluatedFrame>,
     /// frame index -> transfers (one per receiving link).
     comm: BTreeMap<u32, Vec<LinkTransfer>>,
-    /// bytes per message kind name.
-    pub bytes_by_kind: BTreeMap<&'static str, u64>,
     frame_period_ns: u64,
     pub egos: Vec<u32>,
 }
@@ -42,17 +40,8 @@ impl Evaluation {
 
     /// A perception message handed to the radio at `t_ns`; `to` lists the CAVs it is meant
     /// for (every other CAV for a broadcast).
-    pub fn sent(
-        &mut self,
-        t_ns: u64,
-        kind: &'static str,
-        from: u32,
-        to: &[u32],
-        bytes: usize,
-        cells: u64,
-    ) {
+    pub fn sent(&mut self, t_ns: u64, from: u32, to: &[u32], bytes: usize, cells: u64) {
         let frame = (t_ns / self.frame_period_ns) as u32;
-        *self.bytes_by_kind.entry(kind).or_default() += bytes as u64;
         let list = self.comm.entry(frame).or_default();
         for &t in to {
             let cells_sent = cells.div_ceil(CELLS_PER_OPV2V_CELL);
@@ -113,9 +102,6 @@ impl Evaluation {
                 name,
                 if count == self.egos.len() && count > 0 { sum / count as f64 } else { f64::NAN },
             );
-        }
-        for (kind, bytes) in &self.bytes_by_kind {
-            m.insert(format!("perception_{kind}_bytes"), *bytes as i64);
         }
     }
 }
