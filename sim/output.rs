@@ -40,6 +40,9 @@ impl PlotSpec {
 pub struct OutputConfig {
     /// Plots drawn after a sweep from its results.csv.
     pub plots: Vec<PlotSpec>,
+    /// Write every delivered sweep as `kitti/<cav>/<n>.bin` (float32 x, y, z, intensity) in the
+    /// run's output folder.
+    pub kitti_scans: bool,
 }
 
 impl OutputConfig {

@@ -19,6 +19,8 @@ pub struct CavState {
     /// Encoded raw sweep waiting for its processing time to elapse.
     pub pending_raw: Option<(u64, Arc<Vec<u8>>)>,
     /// Sweep waiting for the front end: stamp, true pose at the stamp, cloud.
+    /// KITTI scans written so far.
+    pub scans_written: u32,
     pub pending_cloud: Option<(u64, slammot_algos::Pose2, Arc<slammot_algos::PointCloud>)>,
 }
 
@@ -35,6 +37,7 @@ impl CavState {
             path_history: VecDeque::new(),
             pending_raw: None,
             pending_cloud: None,
+            scans_written: 0,
         }
     }
 

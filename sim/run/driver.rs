@@ -107,6 +107,8 @@ pub(super) struct Sim<'a> {
     pub outcomes: Outcomes,
     pub sensor_log: SensorLog,
     pub recorder: Option<Recorder<std::io::BufWriter<std::fs::File>>>,
+    /// Folder of KITTI scans, when `[output] kitti_scans` is set and there is an output folder.
+    pub kitti_dir: Option<PathBuf>,
     pub end: SimTime,
 }
 
@@ -167,6 +169,11 @@ impl<'a> Sim<'a> {
             outcomes: Outcomes::default(),
             sensor_log: SensorLog::default(),
             recorder,
+            kitti_dir: opts
+                .out_dir
+                .as_ref()
+                .filter(|_| scn.output.kitti_scans)
+                .map(|d| d.join("kitti")),
             end: SimTime::ZERO + SimDuration::from_secs_f64(scn.scenario.duration_s),
         };
         sim.schedule_initial(&streams);

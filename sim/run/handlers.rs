@@ -73,6 +73,7 @@ impl Sim<'_> {
         };
         let sweep = self.lidar.sweep(self.index, &ctx, now, &mut self.cavs[cav].lidar_rng);
         self.sensor_log.lidar(now, cav, &sweep);
+        self.export_scan(cav, &sweep.cloud)?;
         if let Some(r) = self.recorder.as_mut() {
             r.point_cloud(now.0, &self.cavs[cav].name, &sweep.cloud).map_err(rec_err)?;
         }
@@ -108,6 +109,9 @@ impl Sim<'_> {
         let fix =
             self.gnss.fix(self.index, now, [s.pose.x_m, s.pose.y_m], &mut self.cavs[cav].gnss_rng);
         self.sensor_log.gnss(cav, s.pose, &fix);
+        let fixes = &mut self.sensor_log.gnss_fixes;
+        fixes.resize(fixes.len().max(cav + 1), Vec::new());
+        fixes[cav].push(super::exports::gnss_pose(now.0, fix.x_m, fix.y_m));
     }
 
     pub fn on_odometry(&mut self, now: SimTime, cav: usize) {

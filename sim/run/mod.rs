@@ -19,6 +19,7 @@
 
 mod cav;
 mod driver;
+mod exports;
 mod handlers;
 pub mod messages;
 mod outcomes;

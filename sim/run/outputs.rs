@@ -56,6 +56,8 @@ pub struct SensorLog {
     pub odom_speed_abs_err: Vec<f64>,
     pub odom_count: Vec<u64>,
     pub lidar_points: u64,
+    /// GNSS fixes per CAV as TUM poses (position only).
+    pub gnss_fixes: Vec<Vec<slammot_reports::metrics::trajectory::StampedPose>>,
     pub lidar_sweeps: u64,
 }
 
@@ -214,6 +216,7 @@ impl Sim<'_> {
             .map_err(|err| RunError::Io { path: dir.join("channel_overall.csv"), err })?;
         write_file(dir, "channel_overall.csv", &overall)?;
         write_file(dir, "metrics.csv", metrics_csv(metrics).as_bytes())?;
+        self.write_exports(dir)?;
         let mut digest = Vec::new();
         let _ = writeln!(digest, "events,{}\nsha256,{}", self.log.count(), self.log.digest_hex());
         write_file(dir, "events.csv", &digest)

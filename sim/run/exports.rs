@@ -1,0 +1,87 @@
+//! Files in the field's formats beside a run's own CSVs: per-frame detection and ground-truth
+//! boxes (OpenCOOD-style evaluation, world coordinates), TUM trajectories per CAV (for evo),
+//! and on request KITTI `.bin` scans per CAV (for KISS-ICP and most LiDAR tools).
+
+use super::driver::{RunError, Sim};
+use slammot_algos::{PointCloud, Pose2};
+use slammot_reports::export::{
+    write_detection_csv, write_ground_truth_csv, write_kitti_bin, write_tum, DetectionRow,
+    GroundTruthRow,
+};
+use slammot_reports::metrics::trajectory::StampedPose;
+use std::path::Path;
+
+fn io_err(path: &Path, e: impl std::fmt::Display) -> RunError {
+    RunError::Io { path: path.to_path_buf(), err: std::io::Error::other(e.to_string()) }
+}
+
+fn write_with(
+    path: &Path,
+    f: impl FnOnce(&mut Vec<u8>) -> Result<(), String>,
+) -> Result<(), RunError> {
+    let mut buf = Vec::new();
+    f(&mut buf).map_err(|e| io_err(path, e))?;
+    std::fs::write(path, buf).map_err(|err| RunError::Io { path: path.to_path_buf(), err })
+}
+
+impl Sim<'_> {
+    /// `detections.csv`, `ground_truth_boxes.csv` and `tum/<cav>_{gt,gnss}.txt`.
+    pub fn write_exports(&self, dir: &Path) -> Result<(), RunError> {
+        let mut dets = Vec::new();
+        let mut gts = Vec::new();
+        for (i, f) in self.eval.frames.iter().enumerate() {
+            let (frame, ego, t_ns) = (i as u32, f.ego, f.stamp_ns);
+            for d in &f.boxes.detections {
+                dets.push(DetectionRow { frame, ego, t_ns, bbox: d.bbox, score: d.score });
+            }
+            for g in &f.boxes.ground_truth {
+                gts.push(GroundTruthRow { frame, ego, t_ns, id: g.id, bbox: g.bbox });
+            }
+        }
+        write_with(&dir.join("detections.csv"), |b| {
+            write_detection_csv(b, &dets).map_err(|e| e.to_string())
+        })?;
+        write_with(&dir.join("ground_truth_boxes.csv"), |b| {
+            write_ground_truth_csv(b, &gts).map_err(|e| e.to_string())
+        })?;
+        let tum = dir.join("tum");
+        std::fs::create_dir_all(&tum).map_err(|err| RunError::Io { path: tum.clone(), err })?;
+        for (c, cav) in self.cavs.iter().enumerate() {
+            let gt: Vec<StampedPose> = self
+                .outputs
+                .ground_truth_times
+                .iter()
+                .filter_map(|&t| {
+                    self.world
+                        .state(cav.vehicle, t)
+                        .map(|s| StampedPose { t_ns: t.0, pose: s.pose })
+                })
+                .collect();
+            let gnss: Vec<StampedPose> =
+                self.sensor_log.gnss_fixes.get(c).cloned().unwrap_or_default();
+            for (suffix, poses) in [("gt", gt), ("gnss", gnss)] {
+                let p = tum.join(format!("{}_{suffix}.txt", cav.name));
+                write_with(&p, |b| write_tum(b, &poses).map_err(|e| e.to_string()))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// A delivered sweep as `kitti/<cav>/<frame>.bin`, when `[output] kitti_scans` is set.
+    pub fn export_scan(&mut self, cav: usize, cloud: &PointCloud) -> Result<(), RunError> {
+        let Some(root) = self.kitti_dir.clone() else { return Ok(()) };
+        let dir = root.join(&self.cavs[cav].name);
+        std::fs::create_dir_all(&dir).map_err(|err| RunError::Io { path: dir.clone(), err })?;
+        let n = self.cavs[cav].scans_written;
+        self.cavs[cav].scans_written += 1;
+        write_with(&dir.join(format!("{n:06}.bin")), |b| {
+            write_kitti_bin(b, cloud).map_err(|e| e.to_string())
+        })
+    }
+}
+
+/// A GNSS fix as a TUM pose: position only (GNSS gives no heading; yaw is written as 0 and
+/// must not be evaluated).
+pub fn gnss_pose(t_ns: u64, x_m: f64, y_m: f64) -> StampedPose {
+    StampedPose { t_ns, pose: Pose2::new(x_m, y_m, 0.0) }
+}
