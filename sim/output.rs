@@ -35,7 +35,7 @@ impl PlotSpec {
     }
 }
 
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct OutputConfig {
     /// Plots drawn after a sweep from its results.csv.
@@ -43,6 +43,15 @@ pub struct OutputConfig {
     /// Write every delivered sweep as `kitti/<cav>/<n>.bin` (float32 x, y, z, intensity) in the
     /// run's output folder.
     pub kitti_scans: bool,
+    /// Draw the plots of every run into its `plots/` folder (fused neighbours and bytes over
+    /// time, a BEV snapshot).
+    pub run_plots: bool,
+}
+
+impl Default for OutputConfig {
+    fn default() -> Self {
+        Self { plots: Vec::new(), kitti_scans: false, run_plots: true }
+    }
 }
 
 impl OutputConfig {

@@ -109,6 +109,8 @@ pub(super) struct Sim<'a> {
     pub recorder: Option<Recorder<std::io::BufWriter<std::fs::File>>>,
     /// Folder of KITTI scans, when `[output] kitti_scans` is set and there is an output folder.
     pub kitti_dir: Option<PathBuf>,
+    /// BEV snapshot of the first ego frame past the middle of the run.
+    pub snapshot: Option<slammot_reports::plot::BevScene>,
     pub end: SimTime,
 }
 
@@ -169,6 +171,7 @@ impl<'a> Sim<'a> {
             outcomes: Outcomes::default(),
             sensor_log: SensorLog::default(),
             recorder,
+            snapshot: None,
             kitti_dir: opts
                 .out_dir
                 .as_ref()

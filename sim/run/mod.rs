@@ -25,6 +25,7 @@ pub mod messages;
 mod outcomes;
 mod outputs;
 mod perception_glue;
+mod plots;
 mod radio;
 pub mod section;
 mod sensing;

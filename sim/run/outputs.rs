@@ -217,6 +217,9 @@ impl Sim<'_> {
         write_file(dir, "channel_overall.csv", &overall)?;
         write_file(dir, "metrics.csv", metrics_csv(metrics).as_bytes())?;
         self.write_exports(dir)?;
+        if self.scn.output.run_plots {
+            self.write_plots(dir)?;
+        }
         let mut digest = Vec::new();
         let _ = writeln!(digest, "events,{}\nsha256,{}", self.log.count(), self.log.digest_hex());
         write_file(dir, "events.csv", &digest)

@@ -132,6 +132,9 @@ impl Sim<'_> {
             }
         }
         self.eval.frame(cav as u32, sweep_ns, pose, &dets, gt, fused.fused_from);
+        if self.stack.is_ego.iter().position(|&e| e) == Some(cav) {
+            self.maybe_snapshot(cav, t, &fused.frame.cloud, &dets);
+        }
     }
 
     /// A decoded delivery at `receiver`; returns a short verdict for the event log.

@@ -70,6 +70,17 @@ impl Evaluation {
         self.frames.push(EvaluatedFrame { ego, stamp_ns, boxes, fused_from });
     }
 
+    /// `(time [s], bytes)` of perception messages sent to `ego`, one point per frame with traffic.
+    pub fn ego_bytes_over_time(&self, ego: u32) -> Vec<(f64, f64)> {
+        self.comm
+            .iter()
+            .map(|(f, ts)| {
+                let b: u64 = ts.iter().filter(|t| t.to == ego).map(|t| t.bytes).sum();
+                (*f as f64 * self.frame_period_ns as f64 * 1e-9, b as f64)
+            })
+            .collect()
+    }
+
     /// AP, CommVol and selection counts into `m`.
     pub fn add_metrics(&self, m: &mut Metrics, last_frame: u32) {
         let boxes: Vec<FrameBoxes> = self.frames.iter().map(|f| f.boxes.clone()).collect();
