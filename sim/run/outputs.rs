@@ -254,6 +254,10 @@ impl Sim<'_> {
         let o = &st.overall;
         m.insert("channel_frames_sent", o.frames_sent as i64);
         m.insert("channel_frames_delivered", o.frames_delivered as i64);
+        // Frames still waiting in the MAC queues when the run ended (neither delivered nor
+        // dropped): offered minus delivered minus drops.
+        let queued: usize = (0..self.cavs.len()).map(|i| self.medium.queued_frames(i as u32)).sum();
+        m.insert("channel_frames_queued_at_end", queued as i64);
         m.insert("channel_air_busy_ratio", st.air_busy_ratio());
         let n = self.cavs.len().max(1);
         let cbr: f64 =

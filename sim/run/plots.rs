@@ -88,6 +88,9 @@ impl Sim<'_> {
                 &plots.join("fused_neighbours"),
             )
             .map_err(|e| plot_err(&plots, e))?;
+        }
+        // Nothing is sent to the ego without cooperation (policy `none`): no bytes plot.
+        if bytes.iter().any(|s| !s.points.is_empty()) {
             plot_metric_over_time(
                 "perception bytes sent to the ego per frame",
                 "bytes",

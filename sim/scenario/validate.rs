@@ -15,7 +15,7 @@ pub const CONNECT_TOL_DEG: f64 = 5.0;
 pub fn scenario(c: &mut Checks, r: &RawScenario, file_name: &str) -> Scenario {
     let meta = meta(c, &r.scenario);
     let world = super::validate_world::world(c, &r.world);
-    let traffic = traffic(c, &r.traffic, &world, meta.duration_s);
+    let traffic = traffic(c, &r.traffic, &world);
     Scenario {
         file_name: file_name.to_string(),
         scenario: meta,
@@ -55,7 +55,7 @@ fn meta(c: &mut Checks, m: &RawMeta) -> ScenarioMeta {
     }
 }
 
-fn traffic(c: &mut Checks, t: &RawTraffic, world: &WorldSpec, duration_s: f64) -> TrafficSpec {
+fn traffic(c: &mut Checks, t: &RawTraffic, world: &WorldSpec) -> TrafficSpec {
     if !(1..=1000).contains(&t.step_ms) {
         c.fail("traffic.step_ms", format!("must be in [1, 1000], got {}", t.step_ms));
     }
@@ -78,12 +78,8 @@ fn traffic(c: &mut Checks, t: &RawTraffic, world: &WorldSpec, duration_s: f64) -
     c.positive("traffic.junction.request_horizon_s", j.request_horizon_s);
     c.non_negative("traffic.junction.yield_gap_s", j.yield_gap_s);
     let geoms: Vec<LaneGeom> = world.lanes.iter().map(LaneGeom::new).collect();
-    let vehicles: Vec<VehicleSpec> = t
-        .vehicles
-        .iter()
-        .enumerate()
-        .map(|(n, v)| vehicle(c, n, v, world, &geoms, duration_s))
-        .collect();
+    let vehicles: Vec<VehicleSpec> =
+        t.vehicles.iter().enumerate().map(|(n, v)| vehicle(c, n, v, world, &geoms)).collect();
     if t.vehicles.is_empty() {
         c.fail("traffic.vehicles", "at least one vehicle is required ([[traffic.vehicles]])");
     } else if !vehicles.iter().any(|v| v.is_cav) {
@@ -123,7 +119,6 @@ fn vehicle(
     v: &RawVehicle,
     world: &WorldSpec,
     geoms: &[LaneGeom],
-    duration_s: f64,
 ) -> VehicleSpec {
     let k = format!("traffic.vehicles[{n}]");
     if v.name.as_ref().is_some_and(|s| s.is_empty() || s.contains([',', '"', '\n'])) {
@@ -147,7 +142,7 @@ fn vehicle(
     if v.initial_speed_mps.is_some() {
         c.non_negative(&format!("{k}.initial_speed_mps"), initial_speed_mps);
     }
-    c.closed(&format!("{k}.start_time_s"), v.start_time_s, 0.0, duration_s.max(0.0));
+    c.non_negative(&format!("{k}.start_time_s"), v.start_time_s);
     c.non_negative(&format!("{k}.offset_m"), v.offset_m);
     let route_lanes = route(c, &k, &v.route, world, geoms);
     if route_lanes.len() == v.route.len() && !route_lanes.is_empty() {
