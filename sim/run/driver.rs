@@ -238,13 +238,13 @@ impl<'a> Sim<'a> {
                 let what = match crate::protocol::decode(&payload) {
                     Ok(env) => {
                         self.outputs.delivered(env.kind, payload.len());
-                        self.outcomes.delivered(tag, latency_ns);
+                        self.outcomes.delivered(msg.0, tag, latency_ns);
                         let verdict = self.deliver(SimTime(t_ns), receiver as usize, &env);
                         format!("ok {} {verdict}", env.kind.name())
                     }
                     Err(err) => {
                         self.outputs.rejected(err.reason());
-                        self.outcomes.lost(tag, 1);
+                        self.outcomes.lost(msg.0, tag, 1);
                         format!("rejected {}", err.reason())
                     }
                 };
@@ -265,7 +265,11 @@ impl<'a> Sim<'a> {
                     Some(_) => 1,
                     None => self.receivers_in_range(src as usize, SimTime(t_ns)),
                 };
-                self.outcomes.lost(tag, lost);
+                if receiver.is_some() && lost == 0 {
+                    self.outcomes.excused(msg.0);
+                } else {
+                    self.outcomes.lost(msg.0, tag, lost);
+                }
                 let to = receiver.map_or("*".to_string(), |r| r.to_string());
                 self.log.record(
                     SimTime(t_ns),
@@ -277,7 +281,7 @@ impl<'a> Sim<'a> {
     }
 
     /// Other CAVs within the configured communication range of `cav` at `t`.
-    fn receivers_in_range(&self, cav: usize, t: SimTime) -> u64 {
+    pub fn receivers_in_range(&self, cav: usize, t: SimTime) -> u64 {
         let pos = |c: usize| self.world.state(self.cavs[c].vehicle, t).map(|s| s.pose);
         let Some(me) = pos(cav) else { return 0 };
         (0..self.cavs.len())

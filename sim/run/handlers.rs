@@ -30,7 +30,9 @@ impl Sim<'_> {
             _ => AccessCategory::Voice,
         };
         let dst = to.map_or(Destination::Broadcast, |t| Destination::Unicast(t as u32));
-        self.medium.send(now.0, cav as u32, dst, Arc::new(bytes), ac, kind as u64);
+        let expected = if to.is_some() { 1 } else { self.receivers_in_range(cav, now) };
+        let id = self.medium.send(now.0, cav as u32, dst, Arc::new(bytes), ac, kind as u64);
+        self.outcomes.sent(id.0, kind as u64, expected);
         n
     }
 

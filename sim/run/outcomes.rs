@@ -14,26 +14,66 @@ pub struct KindOutcome {
     pub latencies_ns: Vec<u64>,
 }
 
-/// Outcomes by message kind (the channel tag is the kind's code).
+/// Outcomes by message kind (the channel tag is the kind's code), and the receivers each
+/// message still owes an outcome to.
 #[derive(Debug, Default)]
-pub struct Outcomes(pub BTreeMap<u64, KindOutcome>);
+pub struct Outcomes {
+    pub kinds: BTreeMap<u64, KindOutcome>,
+    /// message id -> (tag, receivers in range without an outcome yet).
+    open: BTreeMap<u64, (u64, u64)>,
+}
 
 impl Outcomes {
-    pub fn delivered(&mut self, tag: u64, latency_ns: u64) {
-        let e = self.0.entry(tag).or_default();
+    /// A message handed to the radio, expected at `receivers` CAVs.
+    pub fn sent(&mut self, msg: u64, tag: u64, receivers: u64) {
+        self.kinds.entry(tag).or_default();
+        self.open.insert(msg, (tag, receivers));
+    }
+
+    fn settle(&mut self, msg: u64, receivers: u64) {
+        if let Some(e) = self.open.get_mut(&msg) {
+            e.1 = e.1.saturating_sub(receivers);
+            if e.1 == 0 {
+                self.open.remove(&msg);
+            }
+        }
+    }
+
+    pub fn delivered(&mut self, msg: u64, tag: u64, latency_ns: u64) {
+        self.settle(msg, 1);
+        let e = self.kinds.entry(tag).or_default();
         e.delivered += 1;
         e.latencies_ns.push(latency_ns);
     }
 
-    pub fn lost(&mut self, tag: u64, receivers: u64) {
-        self.0.entry(tag).or_default().lost += receivers;
+    pub fn lost(&mut self, msg: u64, tag: u64, receivers: u64) {
+        self.settle(msg, receivers);
+        self.kinds.entry(tag).or_default().lost += receivers;
     }
 
-    /// `<kind>_delivery_ratio` and `<kind>_latency_p50/p95/p99_ms` per kind seen.
+    /// A receiver that turned out not to count (out of range by then, or gone).
+    pub fn excused(&mut self, msg: u64) {
+        self.settle(msg, 1);
+    }
+
+    /// At the end of the run: receivers still waiting (message queued or on air) by tag.
+    pub fn unfinished(&self) -> BTreeMap<u64, u64> {
+        let mut out = BTreeMap::new();
+        for (tag, n) in self.open.values() {
+            *out.entry(*tag).or_default() += n;
+        }
+        out
+    }
+
+    /// `<kind>_delivery_ratio`, `<kind>_unfinished_at_end` and `<kind>_latency_p50/p95/p99_ms`
+    /// per kind sent. A receiver still waiting when the run ends counts as not delivered.
     pub fn add_metrics(&self, m: &mut Metrics) {
-        for (tag, o) in &self.0 {
+        let unfinished = self.unfinished();
+        for (tag, o) in &self.kinds {
             let name = MessageKind::from_u8(*tag as u8).map_or("unknown", MessageKind::name);
-            let total = o.delivered + o.lost;
+            let waiting = unfinished.get(tag).copied().unwrap_or(0);
+            m.insert(format!("{name}_unfinished_at_end"), waiting as i64);
+            let total = o.delivered + o.lost + waiting;
             let ratio = if total > 0 { o.delivered as f64 / total as f64 } else { f64::NAN };
             m.insert(format!("{name}_delivery_ratio"), ratio);
             let mut lat = o.latencies_ns.clone();
