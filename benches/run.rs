@@ -8,36 +8,18 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use slammot::run::{run, RunOptions};
-use slammot::scenario::{parse_scenario_with_overrides, Scenario};
-use std::path::Path;
+use slammot::scenario::Scenario;
 use std::time::{Duration, Instant};
+
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 const DURATION_S: f64 = 2.0;
 const TIMED_RUNS: u32 = 3;
 
-/// The intersection scenario shortened to [`DURATION_S`] with `extra` overrides; vehicles that
-/// would enter after the end enter at it.
-fn intersection(extra: &[(&str, toml::Value)]) -> Result<Scenario, Box<dyn std::error::Error>> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/intersection.toml");
-    let src = std::fs::read_to_string(&path)?;
-    let table: toml::Table = toml::from_str(&src)?;
-    let mut overrides = vec![("scenario.duration_s".to_string(), toml::Value::Float(DURATION_S))];
-    let vehicles = table
-        .get("traffic")
-        .and_then(|t| t.get("vehicles"))
-        .and_then(|v| v.as_array())
-        .cloned()
-        .unwrap_or_default();
-    for (i, v) in vehicles.iter().enumerate() {
-        let start =
-            v.get("start_time_s").and_then(|s| s.as_float().or(s.as_integer().map(|i| i as f64)));
-        if start.is_some_and(|s| s > DURATION_S) {
-            let key = format!("traffic.vehicles[{i}].start_time_s");
-            overrides.push((key, toml::Value::Float(DURATION_S)));
-        }
-    }
-    overrides.extend(extra.iter().map(|(k, v)| (k.to_string(), v.clone())));
-    Ok(parse_scenario_with_overrides(&src, &path.display().to_string(), &overrides)?)
+/// The intersection scenario shortened to [`DURATION_S`] with `extra` overrides.
+fn intersection(extra: &[(&str, toml::Value)]) -> Result<Scenario, common::BoxError> {
+    common::shortened(&common::bundled("intersection.toml"), DURATION_S, extra)
 }
 
 fn variants() -> Result<Vec<(&'static str, Scenario)>, Box<dyn std::error::Error>> {

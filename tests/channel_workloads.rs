@@ -2,57 +2,33 @@
 //! raw LiDAR sharing does not (but does on the ideal channel), drops are reproducible per seed,
 //! and a bad radio setting is reported with file:line:col and the key.
 //!
-//! Runs are shortened to 4 s simulated (vehicles that would enter later are left out), policy
+//! Runs are shortened to 4 s simulated (vehicles that would enter later never appear), policy
 //! `none`, so only beacons and, where asked, raw clouds are on the air.
 
-use slammot::run::{run, RunOptions};
 use slammot::scenario::{parse_scenario, parse_scenario_with_overrides};
-use slammot::sweep::{MetricValue, Metrics};
+use slammot::sweep::Metrics;
 use toml::Value;
 
+mod common;
+use common::{bundled, must, num, run_metrics};
+
 const DURATION_S: f64 = 4.0;
-const FILE: &str = "scenarios/intersection.toml";
+/// The bundled scenario the runs use (under `scenarios/`).
+const FILE: &str = "intersection.toml";
+/// [`FILE`] as error messages name it.
+const LABEL: &str = "scenarios/intersection.toml";
 
-/// The bundled intersection cut to `duration_s`; vehicles starting after the end are removed
-/// from the file, so the shortened scene does not depend on how never-entering vehicles are
-/// handled.
-fn shortened(duration_s: f64) -> String {
-    let path = format!("{}/{FILE}", env!("CARGO_MANIFEST_DIR"));
-    let src = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let mut doc: toml_edit::DocumentMut =
-        src.parse().unwrap_or_else(|e| panic!("{path} does not parse: {e}"));
-    doc["scenario"]["duration_s"] = toml_edit::value(duration_s);
-    if let Some(v) = doc["traffic"]["vehicles"].as_array_of_tables_mut() {
-        v.retain(|t| {
-            t.get("start_time_s").and_then(|x| x.as_float()).is_none_or(|s| s <= duration_s)
-        });
-    }
-    doc.to_string()
-}
-
+/// Metrics of the intersection shortened to [`DURATION_S`], policy `none` plus `ov`, `seed`.
 fn run_with(ov: &[(&str, Value)], seed: u64) -> Metrics {
-    let mut all: Vec<(String, Value)> =
-        vec![("perception.policy".into(), Value::String("none".into()))];
-    all.extend(ov.iter().map(|(k, v)| (k.to_string(), v.clone())));
-    let scn = parse_scenario_with_overrides(&shortened(DURATION_S), FILE, &all)
-        .unwrap_or_else(|e| panic!("overrides {all:?}: {e}"));
-    let opts = RunOptions { seed: Some(seed), ..RunOptions::default() };
-    match run(&scn, &opts) {
-        Ok(o) => o.metrics,
-        Err(e) => panic!("run failed (seed {seed}, overrides {all:?}): {e}"),
-    }
+    let mut all = vec![("perception.policy", s("none"))];
+    all.extend_from_slice(ov);
+    run_metrics(&bundled(FILE), DURATION_S, &all, seed)
 }
 
-fn num(m: &Metrics, name: &str) -> Option<f64> {
-    match m.get(name)? {
-        MetricValue::Float(x) => Some(*x),
-        MetricValue::Int(i) => Some(*i as f64),
-        MetricValue::Text(_) => None,
-    }
-}
-
-fn must(m: &Metrics, name: &str, seed: u64) -> f64 {
-    num(m, name).unwrap_or_else(|| panic!("seed {seed}: metric {name} missing"))
+/// The bundled intersection's source text.
+fn source() -> String {
+    let path = bundled(FILE);
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// Every `channel_*` metric (frame counts, busy ratios, drops by reason), sorted by name.
@@ -148,10 +124,10 @@ fn drops_repeat_with_the_seed_and_change_with_another() {
     assert_ne!(a, c, "seeds 1 and 2 give identical channel metrics");
 }
 
-/// The scenario with `[channel.phy]`-style lines appended; returns the source and the
+/// The bundled intersection with `[channel.phy]`-style lines appended; returns the source and the
 /// 1-based line of the first appended line.
 fn with_appended(lines: &str) -> (String, usize) {
-    let mut src = shortened(DURATION_S);
+    let mut src = source();
     if !src.ends_with('\n') {
         src.push('\n');
     }
@@ -161,7 +137,7 @@ fn with_appended(lines: &str) -> (String, usize) {
 }
 
 fn error_of(src: &str) -> String {
-    match parse_scenario(src, FILE) {
+    match parse_scenario(src, LABEL) {
         Ok(_) => panic!("accepted a bad channel setting"),
         Err(e) => e.to_string(),
     }
@@ -172,7 +148,7 @@ fn bad_channel_settings_name_key_and_place() {
     let (src, line) = with_appended("[channel.phy]\nmcs = 9\n");
     let err = error_of(&src);
     println!("{err}");
-    let place = format!("{FILE}:{}:", line + 1);
+    let place = format!("{LABEL}:{}:", line + 1);
     assert!(err.contains(&place), "error {err:?} lacks {place:?}");
     assert!(err.contains("channel.phy.mcs"), "error {err:?} does not name channel.phy.mcs");
     assert!(err.contains("0..=7"), "error {err:?} does not say what is valid");
@@ -180,7 +156,7 @@ fn bad_channel_settings_name_key_and_place() {
     let (src, line) = with_appended("[channel.faults]\ncorruption_probability = 1.5\n");
     let err = error_of(&src);
     println!("{err}");
-    let place = format!("{FILE}:{}:", line + 1);
+    let place = format!("{LABEL}:{}:", line + 1);
     assert!(err.contains(&place), "error {err:?} lacks {place:?}");
     assert!(
         err.contains("channel.faults.corruption_probability"),
@@ -188,7 +164,7 @@ fn bad_channel_settings_name_key_and_place() {
     );
 
     let ov = vec![("channel.phy.mcs".to_string(), Value::Integer(9))];
-    let err = match parse_scenario_with_overrides(&shortened(DURATION_S), FILE, &ov) {
+    let err = match parse_scenario_with_overrides(&source(), LABEL, &ov) {
         Ok(_) => panic!("override channel.phy.mcs = 9 accepted"),
         Err(e) => e.to_string(),
     };

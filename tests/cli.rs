@@ -2,8 +2,10 @@
 //! naming `file:line:col` and the key, `run --check-determinism` on a shortened bundled
 //! scenario, and the `channel` link-budget table.
 
-use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+
+mod common;
+use common::{bundled, scenario_files, write_shortened};
 
 type TestResult = Result<(), Box<dyn std::error::Error>>;
 
@@ -13,40 +15,6 @@ fn slammot(args: &[&str]) -> Result<Output, std::io::Error> {
 
 fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
-}
-
-fn scenario_files() -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
-    let mut files: Vec<PathBuf> =
-        std::fs::read_dir(dir)?.map(|e| e.map(|e| e.path())).collect::<Result<_, _>>()?;
-    files.retain(|p| p.extension().is_some_and(|e| e == "toml"));
-    files.sort();
-    Ok(files)
-}
-
-/// Writes `scenario` shortened to `duration_s` into `dir`; vehicles entering after the new end
-/// enter at it (validation requires a start within the run).
-fn write_shortened(
-    scenario: &Path,
-    duration_s: f64,
-    dir: &Path,
-) -> Result<PathBuf, Box<dyn std::error::Error>> {
-    let mut doc: toml_edit::DocumentMut = std::fs::read_to_string(scenario)?.parse()?;
-    doc["scenario"]["duration_s"] = toml_edit::value(duration_s);
-    if let Some(vehicles) = doc["traffic"]["vehicles"].as_array_of_tables_mut() {
-        for v in vehicles.iter_mut() {
-            let start = v
-                .get("start_time_s")
-                .and_then(|s| s.as_float().or(s.as_integer().map(|i| i as f64)));
-            if start.is_some_and(|s| s > duration_s) {
-                v["start_time_s"] = toml_edit::value(duration_s);
-            }
-        }
-    }
-    let name = scenario.file_name().ok_or("scenario path without file name")?;
-    let path = dir.join(name);
-    std::fs::write(&path, doc.to_string())?;
-    Ok(path)
 }
 
 #[test]
@@ -101,7 +69,7 @@ fn validate_rejects_bad_files_naming_position_and_key() -> TestResult {
 #[test]
 fn run_check_determinism_on_a_shortened_scenario() -> TestResult {
     let dir = tempfile::tempdir()?;
-    let scn = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/t_junction.toml");
+    let scn = bundled("t_junction.toml");
     let short = write_shortened(&scn, 1.0, dir.path())?;
     let short = short.to_str().ok_or("non-UTF-8 path")?;
     let out = slammot(&["run", short, "--seed", "5", "--check-determinism", "--quiet"])?;
@@ -163,7 +131,7 @@ fn run_rejects_missing_file_and_bad_seed() -> TestResult {
     let out = slammot(&["run", "/nonexistent/dir/scn.toml", "--quiet"])?;
     assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
     assert!(text(&out.stderr).contains("/nonexistent/dir/scn.toml"), "{}", text(&out.stderr));
-    let scn = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/intersection.toml");
+    let scn = bundled("intersection.toml");
     let scn = scn.to_str().ok_or("non-UTF-8 path")?;
     let out = slammot(&["run", scn, "--seed", "notanumber"])?;
     assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));

@@ -2,55 +2,19 @@
 //! as the pose noise grows, `ce` sends far less than `full` and cooperation beats detecting
 //! alone, and on the 802.11p radio dense feature maps do not arrive while `ce`'s sparse ones do.
 //!
-//! Runs are shortened (2 s simulated; vehicles that would enter later are left out).
+//! Runs are shortened (2 s simulated; vehicles that would enter later never appear).
 
-use slammot::run::{run, RunOptions};
-use slammot::scenario::parse_scenario_with_overrides;
-use slammot::sweep::{MetricValue, Metrics};
+use slammot::sweep::Metrics;
 use toml::Value;
 
-const FILE: &str = "scenarios/intersection.toml";
+mod common;
+use common::{bundled, must, num, run_metrics};
 
-/// The bundled intersection cut to `duration_s`; vehicles starting after the end are removed
-/// from the file, so the shortened scene does not depend on how never-entering vehicles are
-/// handled.
-fn shortened(duration_s: f64) -> String {
-    let path = format!("{}/{FILE}", env!("CARGO_MANIFEST_DIR"));
-    let src = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let mut doc: toml_edit::DocumentMut =
-        src.parse().unwrap_or_else(|e| panic!("{path} does not parse: {e}"));
-    doc["scenario"]["duration_s"] = toml_edit::value(duration_s);
-    if let Some(v) = doc["traffic"]["vehicles"].as_array_of_tables_mut() {
-        v.retain(|t| {
-            t.get("start_time_s").and_then(|x| x.as_float()).is_none_or(|s| s <= duration_s)
-        });
-    }
-    doc.to_string()
-}
-
+/// Metrics of the bundled intersection shortened to `duration_s`, ego `cav_w` plus `ov`, `seed`.
 fn run_with(duration_s: f64, ov: &[(&str, Value)], seed: u64) -> Metrics {
-    let mut all: Vec<(String, Value)> =
-        vec![("perception.egos".into(), Value::Array(vec![Value::String("cav_w".into())]))];
-    all.extend(ov.iter().map(|(k, v)| (k.to_string(), v.clone())));
-    let scn = parse_scenario_with_overrides(&shortened(duration_s), FILE, &all)
-        .unwrap_or_else(|e| panic!("overrides {all:?}: {e}"));
-    let opts = RunOptions { seed: Some(seed), ..RunOptions::default() };
-    match run(&scn, &opts) {
-        Ok(o) => o.metrics,
-        Err(e) => panic!("run failed (seed {seed}, overrides {all:?}): {e}"),
-    }
-}
-
-fn num(m: &Metrics, name: &str) -> Option<f64> {
-    match m.get(name)? {
-        MetricValue::Float(x) => Some(*x),
-        MetricValue::Int(i) => Some(*i as f64),
-        MetricValue::Text(_) => None,
-    }
-}
-
-fn must(m: &Metrics, name: &str, seed: u64) -> f64 {
-    num(m, name).unwrap_or_else(|| panic!("seed {seed}: metric {name} missing"))
+    let mut all = vec![("perception.egos", Value::Array(vec![s("cav_w")]))];
+    all.extend_from_slice(ov);
+    run_metrics(&bundled("intersection.toml"), duration_s, &all, seed)
 }
 
 fn s(x: &str) -> Value {
@@ -65,10 +29,10 @@ fn policy_on(policy: &str, channel: &str) -> [(&'static str, Value); 2] {
 fn ap_falls_as_pose_noise_grows() {
     // `early` (raw points fused in the ego frame) on the ideal channel, noisy believed poses of
     // every CAV with x/y sigma as below and yaw sigma 0 (translation error alone), 2 s, seed 1.
-    // Measured:  sigma 0.0: AP@0.5 0.2360 AP@0.7 0.1074 | 0.2: 0.1861 0.0492
-    //            0.4: 0.1138 0.0205 | 0.6: 0.0655 0.0104
+    // Measured:  sigma 0.0: AP@0.5 0.2382 AP@0.7 0.1132 | 0.2: 0.1835 0.0490
+    //            0.4: 0.1122 0.0195 | 0.6: 0.0655 0.0098
     // (at 4 s with `full`: AP@0.5 0.359 0.312 0.160 0.074, AP@0.7 0.193 0.075 0.028 0.016.)
-    // AP@0.5 and AP@0.7 fall by >= 0.047 and >= 0.010 per 0.2 m step; a rise of more than
+    // AP@0.5 and AP@0.7 fall by >= 0.046 and >= 0.009 per 0.2 m step; a rise of more than
     // 0.01 between neighbouring steps fails (AP@0.3 is left out: it is insensitive to 0.2 m and
     // rose by 0.001 there in the 4 s `full` measurement).
     let seed = 1;
@@ -111,8 +75,8 @@ fn ap_falls_as_pose_noise_grows() {
 
 #[test]
 fn ce_sends_less_than_full_and_cooperation_helps() {
-    // Measured (2 s, ideal, seed 1): bytes to the ego per frame full 8538611, ce 25193;
-    // AP@0.5 none 0.2157, full 0.3217, ce 0.3560 (at 4 s: 8977050 vs 32376 B/frame; AP@0.5
+    // Measured (2 s, ideal, seed 1): bytes to the ego per frame full 8538611, ce 25091;
+    // AP@0.5 none 0.2157, full 0.3217, ce 0.3558 (at 4 s: 8977050 vs 32376 B/frame; AP@0.5
     // none 0.2436, full 0.3592, ce 0.3867).
     let seed = 1;
     let none = run_with(2.0, &policy_on("none", "ideal"), seed);
@@ -140,9 +104,9 @@ fn ce_sends_less_than_full_and_cooperation_helps() {
 #[test]
 fn dense_features_do_not_fit_80211p_but_sparse_ones_do() {
     // Measured (2 s, 80211p, seed 1): full offered 76 feature maps (~3 MB each), 0 received,
-    // no features_delivery_ratio (nothing finished or was dropped before the end), AP@0.5
-    // equal to `none` (0.2157); ce offered 56, received 53, ratio 1.0, latency p95 54.9 ms,
-    // AP@0.5 0.3560. (At 4 s: full 0 of 156; ce 113 of 116, p95 71.9 ms.)
+    // features_delivery_ratio 0.0 (receivers still waiting at the end count as missed), AP@0.5
+    // equal to `none` (0.2157); ce offered 56, received 53, ratio 0.946, latency p95 52.1 ms,
+    // AP@0.5 0.3558. (At 4 s: full 0 of 156; ce 113 of 116, p95 71.9 ms.)
     let seed = 1;
     let full = run_with(2.0, &policy_on("full", "80211p"), seed);
     let ce = run_with(2.0, &policy_on("ce", "80211p"), seed);

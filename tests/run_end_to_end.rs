@@ -6,9 +6,12 @@
 use base64::Engine;
 use serde_json::Value;
 use slammot::run::{run, RunOptions, RunOutcome};
-use slammot::scenario::{parse_scenario, parse_scenario_with_overrides, resolved_toml, Scenario};
+use slammot::scenario::{parse_scenario, resolved_toml, Scenario};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+
+mod common;
+use common::{bundled, scenario_files, shortened};
 
 type TestResult = Result<(), Box<dyn std::error::Error>>;
 
@@ -23,48 +26,6 @@ const OUTPUT_FILES: [&str; 8] = [
     "metrics.csv",
     "events.csv",
 ];
-
-/// The bundled scenarios, sorted by file name.
-fn scenario_files() -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
-    let mut files: Vec<PathBuf> =
-        std::fs::read_dir(dir)?.map(|e| e.map(|e| e.path())).collect::<Result<_, _>>()?;
-    files.retain(|p| p.extension().is_some_and(|e| e == "toml"));
-    files.sort();
-    Ok(files)
-}
-
-/// Loads `path` shortened to `duration_s`, plus `extra` overrides. Vehicles that would enter
-/// after the new end get `start_time_s = duration_s` (validation requires a start within the run).
-fn shortened(
-    path: &Path,
-    duration_s: f64,
-    extra: &[(&str, toml::Value)],
-) -> Result<Scenario, Box<dyn std::error::Error>> {
-    let src = std::fs::read_to_string(path)?;
-    let table: toml::Table = toml::from_str(&src)?;
-    let mut overrides = vec![("scenario.duration_s".to_string(), toml::Value::Float(duration_s))];
-    let vehicles = table
-        .get("traffic")
-        .and_then(|t| t.get("vehicles"))
-        .and_then(|v| v.as_array())
-        .cloned()
-        .unwrap_or_default();
-    for (i, v) in vehicles.iter().enumerate() {
-        let start =
-            v.get("start_time_s").and_then(|s| s.as_float().or(s.as_integer().map(|i| i as f64)));
-        if start.is_some_and(|s| s > duration_s) {
-            let key = format!("traffic.vehicles[{i}].start_time_s");
-            overrides.push((key, toml::Value::Float(duration_s)));
-        }
-    }
-    overrides.extend(extra.iter().map(|(k, v)| (k.to_string(), v.clone())));
-    Ok(parse_scenario_with_overrides(&src, &path.display().to_string(), &overrides)?)
-}
-
-fn intersection() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/intersection.toml")
-}
 
 /// Runs `scn` with `seed`, writing into `dir` (and an MCAP file when `record` is given).
 fn run_into(
@@ -204,7 +165,7 @@ fn first_difference(a: &Path, b: &Path) -> Result<Option<String>, Box<dyn std::e
 
 #[test]
 fn same_seed_gives_byte_identical_outputs_and_another_seed_does_not() -> TestResult {
-    let scn = shortened(&intersection(), 1.5, &[])?;
+    let scn = shortened(&bundled("intersection.toml"), 1.5, &[])?;
     let (seed, other) = (7, 8);
     let (a, b, c) = (tempfile::tempdir()?, tempfile::tempdir()?, tempfile::tempdir()?);
     let ra = run_into(&scn, seed, a.path(), None)?;
@@ -248,7 +209,7 @@ fn cloud_points(json: &Value, topic: &str) -> Result<usize, Box<dyn std::error::
 
 #[test]
 fn recording_of_a_run_reads_back_and_matches_lidar_csv() -> TestResult {
-    let scn = shortened(&intersection(), 1.0, &[])?;
+    let scn = shortened(&bundled("intersection.toml"), 1.0, &[])?;
     let seed = scn.scenario.seed;
     let dir = tempfile::tempdir()?;
     let mcap_path = dir.path().join("run.mcap");
@@ -302,7 +263,7 @@ fn recording_of_a_run_reads_back_and_matches_lidar_csv() -> TestResult {
 
 #[test]
 fn written_config_revalidates_with_provenance() -> TestResult {
-    let scn = shortened(&intersection(), 1.0, &[])?;
+    let scn = shortened(&bundled("intersection.toml"), 1.0, &[])?;
     let dir = tempfile::tempdir()?;
     run_into(&scn, 3, dir.path(), None)?;
     let text = std::fs::read_to_string(dir.path().join("config.toml"))?;
