@@ -2,15 +2,14 @@
 //! SLAMMOT over a lossy, bandwidth-limited V2V channel.
 
 pub mod cli;
+pub mod config;
 pub mod kernel;
-pub mod output;
 pub mod protocol;
 pub mod provenance;
 pub mod record;
 pub mod run;
 pub mod scenario;
 pub mod scene;
-pub mod sections;
 pub mod sensors;
 pub mod stack;
 pub mod sweep;

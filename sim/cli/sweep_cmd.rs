@@ -2,7 +2,7 @@
 
 use super::args::{PlotArgs, SweepArgs};
 use super::CliError;
-use crate::output::PlotSpec;
+use crate::config::PlotSpec;
 use crate::run::{run as run_scenario, RunOptions};
 use crate::scenario::parse_scenario_with_overrides;
 use crate::sweep::{self, ExecOptions, Metrics, RunSpec, Runner};

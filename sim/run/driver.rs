@@ -5,7 +5,7 @@ use super::events::Event;
 use super::outcomes::Outcomes;
 use super::outputs::{Outputs, SensorLog};
 use super::radio::RadioGeometry;
-use super::section::SectionError;
+use crate::config::SectionError;
 use crate::kernel::{
     stream_seed, EventLog, EventQueue, EventRecord, RngStreams, SimDuration, SimTime,
 };

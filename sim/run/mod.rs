@@ -21,17 +21,14 @@ mod cav;
 mod driver;
 mod exports;
 mod handlers;
-pub mod messages;
 mod outcomes;
 mod outputs;
 mod perception_glue;
 mod plots;
 mod radio;
-pub mod section;
 mod sensing;
 
 mod events;
 
 pub use driver::{run, RunError, RunOptions, RunOutcome};
 pub use events::Event;
-pub use messages::MessagesConfig;

@@ -3,7 +3,7 @@
 
 use super::driver::Sim;
 use super::events::Event;
-use super::section::SectionError;
+use crate::config::SectionError;
 use crate::kernel::{SimDuration, SimTime};
 use crate::protocol::{Envelope, MessageKind};
 use crate::scenario::Scenario;

@@ -13,7 +13,9 @@
 //! tables for their consumers to validate. The schema is documented in `scenarios/README.md`.
 
 mod checks;
+mod cross_check;
 mod error;
+pub mod lane;
 mod locate;
 mod overrides;
 mod polygon;
@@ -93,7 +95,7 @@ pub fn parse_scenario_with_overrides(
     let mut checks = checks::Checks::default();
     let scenario = validate::scenario(&mut checks, &raw, file_name);
     if checks.problems.is_empty() {
-        checks.problems.extend(crate::sections::cross_check(&scenario));
+        checks.problems.extend(cross_check::cross_check(&scenario));
     }
     if checks.problems.is_empty() {
         return Ok(scenario);

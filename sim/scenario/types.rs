@@ -17,11 +17,11 @@ pub struct Scenario {
     /// `[channel]`: the radio (validated by `slammot_channel`).
     pub channel: slammot_channel::ChannelConfig,
     /// `[messages]`: beacons and raw sharing.
-    pub messages: crate::run::MessagesConfig,
+    pub messages: crate::config::MessagesConfig,
     /// `[perception]`: the cooperative-perception policy.
-    pub perception: crate::stack::PerceptionConfig,
+    pub perception: crate::config::PerceptionConfig,
     /// `[output]`: plots of sweeps.
-    pub output: crate::output::OutputConfig,
+    pub output: crate::config::OutputConfig,
     /// Pass-through tables, validated by their consumers.
     pub slam: toml::Table,
     pub sweep: toml::Table,

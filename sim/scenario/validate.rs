@@ -1,11 +1,11 @@
 //! Raw to typed: `[scenario]`, `[traffic]` and `[sensors]`; `[world]` is in `validate_world`.
 
 use super::checks::Checks;
+use super::lane::LaneGeom;
 use super::raw::*;
 use super::raw_sensors::RawSensors;
 use super::types::*;
 use crate::sensors::{GnssParams, LidarParams, OdometryParams, SensorParams};
-use crate::world::lane::LaneGeom;
 
 /// End of one lane and start of the next must be this close to connect [m], [deg].
 pub const CONNECT_TOL_M: f64 = 0.5;
@@ -22,10 +22,10 @@ pub fn scenario(c: &mut Checks, r: &RawScenario, file_name: &str) -> Scenario {
         world,
         traffic,
         sensors: sensors(c, &r.sensors),
-        channel: section(c, crate::sections::channel(&r.channel)),
-        messages: section(c, crate::run::MessagesConfig::from_table(&r.messages)),
-        perception: section(c, crate::stack::PerceptionConfig::from_table(&r.perception)),
-        output: section(c, crate::output::OutputConfig::from_table(&r.output)),
+        channel: section(c, crate::config::channel::channel(&r.channel)),
+        messages: section(c, crate::config::MessagesConfig::from_table(&r.messages)),
+        perception: section(c, crate::config::PerceptionConfig::from_table(&r.perception)),
+        output: section(c, crate::config::OutputConfig::from_table(&r.output)),
         slam: r.slam.clone(),
         sweep: r.sweep.clone(),
     }
@@ -292,7 +292,7 @@ fn sensors(c: &mut Checks, s: &RawSensors) -> SensorParams {
 }
 
 /// A section validated by its consumer; on error the problem is recorded and defaults used.
-fn section<T: Default>(c: &mut Checks, r: Result<T, crate::run::section::SectionError>) -> T {
+fn section<T: Default>(c: &mut Checks, r: Result<T, crate::config::SectionError>) -> T {
     r.unwrap_or_else(|e| {
         c.problems.push((e.key, e.message));
         T::default()

@@ -8,14 +8,12 @@
 //! ```
 
 pub mod agent;
-pub mod config;
 pub mod eval;
 pub mod perception;
 pub mod policy;
 pub mod pose_belief;
 pub mod wire;
 
-pub use config::{PerceptionConfig, POLICIES};
 pub use eval::Evaluation;
 pub use perception::{Outgoing, PerceptionStack};
 pub use pose_belief::{PoseBelief, PoseMode, PoseNoise};

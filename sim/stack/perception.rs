@@ -16,8 +16,8 @@
 //! is sent by the run loop over the channel with its real encoded size.
 
 use super::agent::{Agent, AgentFrame, Content, EgoFrame, Received};
-use super::config::PerceptionConfig;
 use super::wire::{self, Prefix, BROADCAST};
+use crate::config::PerceptionConfig;
 use crate::protocol::{Envelope, MessageKind};
 use slammot_algos::codec;
 use slammot_algos::perception::fusion::{

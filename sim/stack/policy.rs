@@ -38,18 +38,3 @@ pub fn build_policy(
         _ => return None,
     })
 }
-
-/// The budget the policy runs with (for the results table).
-pub fn default_budget(name: &str) -> Option<f64> {
-    Some(match name {
-        "early" => EarlyParams::default().budget,
-        "late" => LateParams::default().budget,
-        "full" => FullParams::default().budget,
-        "when2com" => When2comParams::default().budget,
-        "who2com" => Who2comParams::default().budget,
-        "where2comm" => Where2commParams::default().budget,
-        "ce" => CeParams::default().budget,
-        "pr-selected" => PrSelectedParams::default().budget,
-        _ => return None,
-    })
-}

@@ -4,29 +4,10 @@
 //! vehicle and run and keeps it (what OpenCOOD's per-call reseeding amounts to), named so. The
 //! estimate of the cooperative SLAM stack plugs in here as a further mode.
 
+pub use crate::config::{PoseMode, PoseNoise};
 use crate::kernel::{RngStreams, StreamRng};
 use rand_distr::{Distribution, Normal};
-use serde::{Deserialize, Serialize};
 use slammot_algos::Pose2;
-
-/// Which pose a vehicle uses for itself.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum PoseMode {
-    Perfect,
-    Noisy,
-    ConstantOffset,
-}
-
-/// Noise of the believed pose.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PoseNoise {
-    pub mode: PoseMode,
-    /// Standard deviation on x and on y [m].
-    pub sigma_xy_m: f64,
-    /// Standard deviation on yaw [deg].
-    pub sigma_yaw_deg: f64,
-}
 
 /// Per-vehicle generator of believed poses.
 pub struct PoseBelief {

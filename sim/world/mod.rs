@@ -18,7 +18,7 @@
 mod conflict;
 mod error;
 mod gt_csv;
-pub mod lane;
+pub use crate::scenario::lane;
 pub mod route;
 mod statics;
 mod traffic;

@@ -1,6 +1,6 @@
 //! `[output]`: what a run or sweep writes besides its fixed files.
 
-use crate::run::section::{from_section, SectionError};
+use super::section::{from_section, SectionError};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 

@@ -45,7 +45,7 @@ fn unknown_field_name(msg: &str) -> Option<String> {
 
 #[cfg(test)]
 mod tests {
-    use crate::run::messages::MessagesConfig;
+    use crate::config::MessagesConfig;
 
     #[test]
     fn unknown_field_is_named() {

@@ -3,7 +3,7 @@
 //! A lane starts at `start` with `heading_deg`; each segment continues from the end pose of the
 //! previous one, so position and heading are continuous along the lane by construction.
 
-use crate::scenario::{LaneSpec, Segment};
+use super::types::{LaneSpec, Segment};
 use slammot_algos::Pose2;
 
 /// One segment in closed form.

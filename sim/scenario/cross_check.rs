@@ -1,17 +1,6 @@
-//! Validation of the scenario sections that belong to other modules (`[channel]`, and the
-//! CAV names that `[perception]` refers to), so that `slammot validate` reports their
-//! problems with file, line and key like every other key.
+//! Keys that name vehicles: every name must be a CAV of `[traffic]`.
 
-use crate::run::section::{from_section, SectionError};
-use crate::scenario::Scenario;
-use slammot_channel::ChannelConfig;
-
-/// `[channel]` into the radio configuration.
-pub fn channel(t: &toml::Table) -> Result<ChannelConfig, SectionError> {
-    let c: ChannelConfig = from_section(t, "channel")?;
-    c.validate().map_err(|e| SectionError::new(format!("channel.{}", e.key), e.message))?;
-    Ok(c)
-}
+use super::types::Scenario;
 
 /// Problems of keys that name vehicles: every name must be a CAV of `[traffic]`.
 pub fn cross_check(scn: &Scenario) -> Vec<(String, String)> {

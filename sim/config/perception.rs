@@ -1,9 +1,9 @@
 //! `[perception]`: which cooperative-perception policy the CAVs run, its budget, the fusion,
 //! the pose each vehicle believes, and the processing delays of the stages.
 
-use super::pose_belief::{PoseMode, PoseNoise};
-use crate::run::section::{from_section, SectionError};
+use super::section::{from_section, SectionError};
 use serde::{Deserialize, Serialize};
+use slammot_algos::perception::selection::*;
 
 /// Policies of the perception side (see DESIGN.md, Policies).
 pub const POLICIES: [&str; 9] =
@@ -94,7 +94,7 @@ impl PerceptionConfig {
             }
         }
         let mut c = c;
-        c.budget = c.budget.or_else(|| super::policy::default_budget(&c.policy));
+        c.budget = c.budget.or_else(|| default_budget(&c.policy));
         non_negative("pose_sigma_xy_m", c.pose_sigma_xy_m)?;
         non_negative("pose_sigma_yaw_deg", c.pose_sigma_yaw_deg)?;
         non_negative("frontend_ms", c.frontend_ms)?;
@@ -130,4 +130,38 @@ impl PerceptionConfig {
     pub fn cooperates(&self) -> bool {
         self.policy != "none"
     }
+}
+
+/// Which pose a vehicle uses for itself.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PoseMode {
+    Perfect,
+    Noisy,
+    ConstantOffset,
+}
+
+/// Noise of the believed pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseNoise {
+    pub mode: PoseMode,
+    /// Standard deviation on x and on y [m].
+    pub sigma_xy_m: f64,
+    /// Standard deviation on yaw [deg].
+    pub sigma_yaw_deg: f64,
+}
+
+/// The budget the policy runs with (for the results table).
+pub fn default_budget(name: &str) -> Option<f64> {
+    Some(match name {
+        "early" => EarlyParams::default().budget,
+        "late" => LateParams::default().budget,
+        "full" => FullParams::default().budget,
+        "when2com" => When2comParams::default().budget,
+        "who2com" => Who2comParams::default().budget,
+        "where2comm" => Where2commParams::default().budget,
+        "ce" => CeParams::default().budget,
+        "pr-selected" => PrSelectedParams::default().budget,
+        _ => return None,
+    })
 }

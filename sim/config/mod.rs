@@ -1,0 +1,20 @@
+//! The validated scenario sections that belong to the stages rather than to the world:
+//! `[channel]`, `[messages]`, `[perception]` and `[output]`. The scenario loader validates them
+//! (so `slammot validate` reports their problems with file, line and key); the run, the stack
+//! and the CLI read them.
+//!
+//! ```text
+//!  scenario TOML table --from_section--> typed section (deny_unknown_fields, defaults)
+//!                                          --validate--> SectionError { key, message }
+//! ```
+
+pub mod channel;
+pub mod messages;
+pub mod output;
+pub mod perception;
+pub mod section;
+
+pub use messages::MessagesConfig;
+pub use output::{OutputConfig, PlotSpec};
+pub use perception::{default_budget, PerceptionConfig, PoseMode, PoseNoise, POLICIES};
+pub use section::{from_section, SectionError};
