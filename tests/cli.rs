@@ -138,3 +138,27 @@ fn run_rejects_missing_file_and_bad_seed() -> TestResult {
     assert!(text(&out.stderr).contains("--seed"), "{}", text(&out.stderr));
     Ok(())
 }
+
+#[test]
+fn run_records_into_an_output_folder_that_does_not_exist_yet() -> TestResult {
+    let tmp = tempfile::tempdir()?;
+    let scenario = write_shortened(&bundled("intersection.toml"), 0.5, tmp.path())?;
+    let out = tmp.path().join("fresh").join("run");
+    let mcap = out.join("run.mcap");
+    let (out_s, mcap_s) = (out.display().to_string(), mcap.display().to_string());
+    let o = slammot(&[
+        "run",
+        &scenario.display().to_string(),
+        "--seed",
+        "7",
+        "--out",
+        &out_s,
+        "--record",
+        &mcap_s,
+        "--quiet",
+    ])?;
+    assert!(o.status.success(), "exit {:?}, stderr: {}", o.status.code(), text(&o.stderr));
+    assert!(std::fs::metadata(&mcap)?.len() > 0, "empty recording {mcap_s}");
+    assert!(out.join("metrics.csv").exists(), "no metrics.csv in {out_s}");
+    Ok(())
+}

@@ -146,7 +146,14 @@ impl<'a> Sim<'a> {
         let egos: Vec<u32> = (0..cavs.len() as u32).filter(|&i| stack.is_ego[i as usize]).collect();
         let frame_ns = SimDuration::from_secs_f64(1.0 / scn.sensors.lidar.frame_rate_hz).0;
         let mut recorder = match &opts.record {
-            Some(p) => Some(Recorder::create(p).map_err(rec_err)?),
+            Some(p) => {
+                // The recording may go into the output folder, which need not exist yet.
+                if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(dir)
+                        .map_err(|err| RunError::Io { path: dir.to_path_buf(), err })?;
+                }
+                Some(Recorder::create(p).map_err(rec_err)?)
+            }
             None => None,
         };
         if let Some(r) = recorder.as_mut() {
