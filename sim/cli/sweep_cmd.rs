@@ -127,7 +127,7 @@ fn draw_plots(csv: &Path, plots: &[PlotSpec], out: &Path) -> Result<(), CliError
         let source = if p.filter.is_empty() {
             csv.to_path_buf()
         } else {
-            match filtered_csv(csv, &p.filter, &stem.with_extension("csv")) {
+            match filtered_csv(csv, &p.filter, &PathBuf::from(format!("{}.csv", stem.display()))) {
                 Ok(f) => f,
                 Err(e) => {
                     eprintln!("plot {} vs {} skipped: {e}", p.y, p.x);

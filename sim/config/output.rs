@@ -30,7 +30,7 @@ impl PlotSpec {
             s.push_str(&format!("_{k}-{v}"));
         }
         s.chars()
-            .map(|c| if c.is_ascii_alphanumeric() || "-_.".contains(c) { c } else { '-' })
+            .map(|c| if c.is_ascii_alphanumeric() || "-_".contains(c) { c } else { '-' })
             .collect()
     }
 }
@@ -66,5 +66,24 @@ impl OutputConfig {
             }
         }
         Ok(c)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn file_stems_are_distinct_per_filter_and_carry_no_extension_dot() {
+        let spec = |v: &str| PlotSpec {
+            x: "commvol_ego_log2".into(),
+            y: "ap_50".into(),
+            by: Some("series".into()),
+            filter: BTreeMap::from([("channel.model".to_string(), v.to_string())]),
+        };
+        let (a, b) = (spec("ideal").file_stem(), spec("80211p").file_stem());
+        assert_ne!(a, b);
+        assert!(!a.contains('.') && !b.contains('.'), "{a} {b}");
+        assert_eq!(a, "ap_50_vs_commvol_ego_log2_by_series_channel-model-ideal");
     }
 }

@@ -112,10 +112,14 @@ impl Drawable for LinePlot {
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(draw_err)?;
         let whole = |v: &f64| if v.fract() == 0.0 { format!("{v:.0}") } else { String::new() };
-        let plain = |v: &f64| format!("{v}");
-        let y_fmt: &dyn Fn(&f64) -> String = if self.integer_y { &whole } else { &plain };
         let y_labels =
             if self.integer_y { ((y1 - y0).ceil() as usize + 1).clamp(2, 12) } else { 10 };
+        // Ticks at the precision of their spacing (no float noise such as 0.42000000000000004).
+        let step = ((y1 - y0) / y_labels as f64).abs();
+        let decimals =
+            if step >= 1.0 || step <= 0.0 { 0 } else { ((-step.log10()).ceil() as usize).min(9) };
+        let plain = move |v: &f64| format!("{v:.decimals$}");
+        let y_fmt: &dyn Fn(&f64) -> String = if self.integer_y { &whole } else { &plain };
         chart
             .configure_mesh()
             .y_labels(y_labels)
