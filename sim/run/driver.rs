@@ -1,9 +1,9 @@
 //! The run loop: co-simulates the kernel queue and the channel medium.
 
+use super::accounts::{Outputs, SensorLog};
 use super::cav::CavState;
 use super::events::Event;
 use super::outcomes::Outcomes;
-use super::outputs::{Outputs, SensorLog};
 use super::radio::RadioGeometry;
 use crate::config::SectionError;
 use crate::kernel::{
@@ -142,7 +142,7 @@ impl<'a> Sim<'a> {
             .iter()
             .map(|&v| [world.vehicles()[v].length_m, world.vehicles()[v].width_m])
             .collect();
-        let stack = super::perception_glue::build_stack(scn, &names, sizes).map_err(section_err)?;
+        let stack = crate::stack::build_stack(scn, &names, sizes).map_err(section_err)?;
         let egos: Vec<u32> = (0..cavs.len() as u32).filter(|&i| stack.is_ego[i as usize]).collect();
         let frame_ns = SimDuration::from_secs_f64(1.0 / scn.sensors.lidar.frame_rate_hz).0;
         let mut recorder = match &opts.record {

@@ -131,7 +131,7 @@ impl Sim<'_> {
             .schedule(now + Self::period(self.scn.sensors.lidar.frame_rate_hz), Event::GroundTruth);
         self.outputs.ground_truth_times.push(now);
         if let Some(r) = self.recorder.as_mut() {
-            super::outputs::record_frame(r, self.world, &self.vehicle_of_node, now)
+            super::accounts::record_frame(r, self.world, &self.vehicle_of_node, now)
                 .map_err(rec_err)?;
         }
         Ok(())

@@ -17,6 +17,7 @@
 //! processed first; at equal instants the medium goes first, so a message delivered at `t`
 //! is visible to a stack event at `t`.
 
+mod accounts;
 mod cav;
 mod driver;
 mod exports;

@@ -8,12 +8,14 @@
 //! ```
 
 pub mod agent;
+pub mod build;
 pub mod eval;
 pub mod perception;
 pub mod policy;
 pub mod pose_belief;
 pub mod wire;
 
+pub use build::build_stack;
 pub use eval::Evaluation;
 pub use perception::{Outgoing, PerceptionStack};
 pub use pose_belief::{PoseBelief, PoseMode, PoseNoise};

@@ -3,18 +3,11 @@
 //! The boxes come from the cluster-and-fit detector of [`super::objects`], the classical stand-in
 //! for PointPillars' learned regression head.
 
+pub use super::detection::Detection;
 use super::grid::FeatureMap;
 use super::nms::rotated_nms;
 use super::objects::{find_objects, ObjectParams};
-use crate::geometry::OrientedBox;
 use serde::{Deserialize, Serialize};
-
-/// A detected vehicle in the grid frame with its score in [0, 1].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Detection {
-    pub bbox: OrientedBox,
-    pub score: f64,
-}
 
 /// Parameters of the decoder and its post-processing.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

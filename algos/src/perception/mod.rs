@@ -16,6 +16,7 @@
 
 pub mod confidence;
 pub mod decoder;
+pub mod detection;
 pub mod detector;
 pub mod encoder;
 pub mod fusion;

@@ -1,6 +1,6 @@
 //! Greedy rotated non-maximum suppression with the rotated BEV IoU of `geometry`.
 
-use super::decoder::Detection;
+use super::detection::Detection;
 use crate::geometry::bev_iou;
 
 /// Keeps detections in descending score (ties by input order), dropping every box whose IoU with

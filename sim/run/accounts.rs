@@ -1,0 +1,129 @@
+//! What a run accumulates while it goes: message counts and bytes per kind, sensor statistics,
+//! and the per-frame recording of ground truth. Plain data, written out by `outputs`.
+
+use crate::kernel::SimTime;
+use crate::protocol::MessageKind;
+use crate::record::Recorder;
+use crate::scene::PointLabel;
+use crate::sensors::{GnssFix, KinematicTruth, LidarSweep, OdometrySample};
+use crate::world::World;
+use slammot_algos::Pose2;
+use std::collections::BTreeMap;
+
+/// Message counts and bytes per kind as the application sees them.
+#[derive(Debug, Default)]
+pub struct Outputs {
+    /// kind -> (messages, bytes) handed to the radio.
+    pub offered: BTreeMap<&'static str, (u64, u64)>,
+    /// kind -> (messages, bytes) decoded at receivers.
+    pub delivered: BTreeMap<&'static str, (u64, u64)>,
+    /// reason -> deliveries rejected by the message decoder.
+    pub rejected: BTreeMap<&'static str, u64>,
+    pub ground_truth_times: Vec<SimTime>,
+}
+
+impl Outputs {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    pub fn offered(&mut self, kind: MessageKind, bytes: usize) {
+        let e = self.offered.entry(kind.name()).or_default();
+        e.0 += 1;
+        e.1 += bytes as u64;
+    }
+
+    pub fn delivered(&mut self, kind: MessageKind, bytes: usize) {
+        let e = self.delivered.entry(kind.name()).or_default();
+        e.0 += 1;
+        e.1 += bytes as u64;
+    }
+
+    pub fn rejected(&mut self, reason: &'static str) {
+        *self.rejected.entry(reason).or_default() += 1;
+    }
+}
+
+/// Per-sensor statistics rows.
+#[derive(Debug, Default)]
+pub struct SensorLog {
+    pub lidar_rows: Vec<String>,
+    pub gnss_sq_err_m2: Vec<f64>,
+    pub gnss_count: Vec<u64>,
+    pub odom_speed_abs_err: Vec<f64>,
+    pub odom_count: Vec<u64>,
+    pub lidar_points: u64,
+    /// GNSS fixes per CAV as TUM poses (position only).
+    pub gnss_fixes: Vec<Vec<slammot_reports::metrics::trajectory::StampedPose>>,
+    pub lidar_sweeps: u64,
+}
+
+impl SensorLog {
+    fn grow(&mut self, cav: usize) {
+        if self.gnss_count.len() <= cav {
+            self.gnss_sq_err_m2.resize(cav + 1, 0.0);
+            self.gnss_count.resize(cav + 1, 0);
+            self.odom_speed_abs_err.resize(cav + 1, 0.0);
+            self.odom_count.resize(cav + 1, 0);
+        }
+    }
+
+    pub fn lidar(&mut self, t: SimTime, cav: usize, s: &LidarSweep) {
+        let st = &s.stats;
+        self.lidar_points += s.cloud.len() as u64;
+        self.lidar_sweeps += 1;
+        self.lidar_rows.push(format!(
+            "{:.6},{cav},{},{},{},{},{},{}",
+            t.as_secs_f64(),
+            st.rays_cast,
+            s.cloud.len(),
+            st.dropped,
+            s.labels.iter().filter(|l| matches!(l, PointLabel::Ground)).count(),
+            s.labels.iter().filter(|l| matches!(l, PointLabel::Static { .. })).count(),
+            s.labels.iter().filter(|l| matches!(l, PointLabel::Vehicle { .. })).count(),
+        ));
+    }
+
+    pub fn gnss(&mut self, cav: usize, truth: Pose2, fix: &GnssFix) {
+        self.grow(cav);
+        self.gnss_sq_err_m2[cav] += (fix.x_m - truth.x_m).powi(2) + (fix.y_m - truth.y_m).powi(2);
+        self.gnss_count[cav] += 1;
+    }
+
+    pub fn odometry(&mut self, cav: usize, truth: &KinematicTruth, s: &OdometrySample) {
+        self.grow(cav);
+        self.odom_speed_abs_err[cav] += (s.speed_mps - truth.speed_mps).abs();
+        self.odom_count[cav] += 1;
+    }
+}
+
+/// Records vehicles and poses of one ground-truth instant.
+pub fn record_frame(
+    r: &mut Recorder<std::io::BufWriter<std::fs::File>>,
+    world: &World,
+    cav_vehicles: &[usize],
+    t: SimTime,
+) -> Result<(), crate::record::RecordError> {
+    let boxes = world.boxes_at(t);
+    let items: Vec<(String, slammot_algos::Box3, [f32; 4])> = boxes
+        .iter()
+        .map(|b| {
+            let info = &world.vehicles()[b.vehicle_id as usize];
+            let rgba = if info.is_cav { [0.9, 0.2, 0.2, 0.9] } else { [0.3, 0.5, 0.9, 0.8] };
+            (info.name.clone(), b.box3, rgba)
+        })
+        .collect();
+    r.vehicles(t.0, &items)?;
+    for &v in cav_vehicles {
+        if let Some(s) = world.state(v, t) {
+            let name = &world.vehicles()[v].name;
+            r.transform(
+                t.0,
+                "world",
+                &format!("cav/{name}/base"),
+                slammot_algos::Pose3::new(s.pose, 0.0),
+            )?;
+        }
+    }
+    Ok(())
+}
