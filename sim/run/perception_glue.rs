@@ -8,7 +8,7 @@ use crate::protocol::{Envelope, MessageKind};
 use crate::stack::agent::AgentFrame;
 use crate::stack::Outgoing;
 use slammot_algos::perception::selection::Handshake;
-use slammot_algos::perception::{BevDetector, BevGrid};
+use slammot_algos::perception::BevDetector;
 use slammot_algos::OrientedBox;
 use std::sync::Arc;
 
@@ -81,7 +81,10 @@ impl Sim<'_> {
             .filter(|&v| v != ego_vehicle)
             .filter_map(|v| self.world.box_at(v, t).map(|b| (v as u32, b)))
             .chain(parked)
-            .filter(|(_, b)| grid.cell_of_point(pose.inverse_transform_point([b.x_m, b.y_m])))
+            .filter(|(_, b)| {
+                let p = pose.inverse_transform_point([b.x_m, b.y_m]);
+                grid.cell_of(p[0], p[1]).is_some()
+            })
             .collect();
         let dets = crate::stack::perception::scored(&fused.detections);
         if let Some(r) = self.recorder.as_mut() {
@@ -117,16 +120,5 @@ impl Sim<'_> {
                 }
             },
         }
-    }
-}
-
-/// Whether a point of the ego frame lies in the evaluation area (the BEV grid).
-trait InGrid {
-    fn cell_of_point(&self, p: [f64; 2]) -> bool;
-}
-
-impl InGrid for BevGrid {
-    fn cell_of_point(&self, p: [f64; 2]) -> bool {
-        self.cell_of(p[0], p[1]).is_some()
     }
 }
