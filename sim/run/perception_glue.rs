@@ -86,7 +86,7 @@ impl Sim<'_> {
                 grid.cell_of(p[0], p[1]).is_some()
             })
             .collect();
-        let dets = crate::stack::perception::scored(&fused.detections);
+        let dets = crate::stack::scored(&fused.detections);
         if let Some(r) = self.recorder.as_mut() {
             let world: Vec<(OrientedBox, f64)> =
                 dets.iter().map(|(b, s)| (b.transformed(&pose), *s)).collect();

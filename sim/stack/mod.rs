@@ -10,6 +10,7 @@
 pub mod agent;
 pub mod build;
 pub mod eval;
+mod fuse;
 pub mod perception;
 pub mod policy;
 pub mod pose_belief;
@@ -17,5 +18,6 @@ pub mod wire;
 
 pub use build::build_stack;
 pub use eval::Evaluation;
+pub use fuse::scored;
 pub use perception::{Outgoing, PerceptionStack};
 pub use pose_belief::{PoseBelief, PoseMode, PoseNoise};
