@@ -7,7 +7,8 @@ use super::outcomes::Outcomes;
 use super::radio::RadioGeometry;
 use crate::config::SectionError;
 use crate::kernel::{
-    stream_seed, EventLog, EventQueue, EventRecord, RngStreams, SimDuration, SimTime,
+    stream_seed, Context, EventLog, EventQueue, EventRecord, Handler, RngStreams, SimDuration,
+    SimTime,
 };
 use crate::record::Recorder;
 use crate::scenario::Scenario;
@@ -71,7 +72,7 @@ pub fn run(scn: &Scenario, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     let index =
         StaticIndex::new(world.static_scene()).map_err(|e| RunError::Sensors(e.to_string()))?;
     let mut sim = Sim::new(scn, &world, &index, seed, opts)?;
-    sim.run_loop(opts.progress)?;
+    sim.run_loop(&RngStreams::new(seed), opts.progress)?;
     let metrics = sim.metrics();
     if let Some(dir) = &opts.out_dir {
         sim.write_outputs(dir, seed, &metrics)?;
@@ -93,7 +94,6 @@ pub(super) struct Sim<'a> {
     pub world: &'a World,
     pub index: &'a StaticIndex,
     pub medium: Medium,
-    pub queue: EventQueue<Event>,
     pub log: EventLog,
     pub vehicle_of_node: Vec<usize>,
     pub cavs: Vec<CavState>,
@@ -112,6 +112,8 @@ pub(super) struct Sim<'a> {
     /// BEV snapshot of the first ego frame past the middle of the run.
     pub snapshot: Option<slammot_reports::plot::BevScene>,
     pub end: SimTime,
+    /// The first error a handler met; the loop stops on it.
+    pub failure: Option<RunError>,
 }
 
 impl<'a> Sim<'a> {
@@ -159,12 +161,11 @@ impl<'a> Sim<'a> {
         if let Some(r) = recorder.as_mut() {
             r.static_scene(0, world.static_scene(), &world.lane_polylines(1.0)).map_err(rec_err)?;
         }
-        let mut sim = Sim {
+        let sim = Sim {
             scn,
             world,
             index,
             medium,
-            queue: EventQueue::new(),
             log: EventLog::new(opts.keep_event_records),
             vehicle_of_node: cav_ids.clone(),
             lidar: Lidar::new(scn.sensors.lidar.clone()).map_err(sensor_err)?,
@@ -185,8 +186,8 @@ impl<'a> Sim<'a> {
                 .filter(|_| scn.output.kitti_scans)
                 .map(|d| d.join("kitti")),
             end: SimTime::ZERO + SimDuration::from_secs_f64(scn.scenario.duration_s),
+            failure: None,
         };
-        sim.schedule_initial(&streams);
         Ok(sim)
     }
 
@@ -196,39 +197,45 @@ impl<'a> Sim<'a> {
 
     /// First events: every periodic source of every CAV, each with its own phase so that
     /// LiDARs and radios of different CAVs are not aligned.
-    fn schedule_initial(&mut self, streams: &RngStreams) {
+    fn schedule_initial(&self, queue: &mut EventQueue<Event>, streams: &RngStreams) {
         let p = &self.scn.sensors;
         for (cav, c) in self.cavs.iter().enumerate() {
             let mut phase_rng = streams.stream(c.vehicle as u64, "phase");
             let mut phase = |hz: f64| SimTime(phase_rng.gen_range(0..Self::period(hz).0.max(1)));
-            self.queue.schedule(phase(p.lidar.frame_rate_hz), Event::LidarSweep { cav });
-            self.queue.schedule(phase(p.gnss.rate_hz), Event::Gnss { cav });
-            self.queue.schedule(phase(p.odometry.rate_hz), Event::Odometry { cav });
+            queue.schedule(phase(p.lidar.frame_rate_hz), Event::LidarSweep { cav });
+            queue.schedule(phase(p.gnss.rate_hz), Event::Gnss { cav });
+            queue.schedule(phase(p.odometry.rate_hz), Event::Odometry { cav });
             if self.scn.messages.beacons {
-                self.queue.schedule(phase(self.scn.messages.beacon_rate_hz), Event::Beacon { cav });
+                queue.schedule(phase(self.scn.messages.beacon_rate_hz), Event::Beacon { cav });
             }
         }
-        self.queue.schedule(SimTime::ZERO, Event::GroundTruth);
+        queue.schedule(SimTime::ZERO, Event::GroundTruth);
     }
 
-    fn run_loop(&mut self, progress: bool) -> Result<(), RunError> {
+    /// Processes events until the end time; every kernel event goes to [`Handler::handle`].
+    fn run_loop(&mut self, streams: &RngStreams, progress: bool) -> Result<(), RunError> {
+        let mut queue = EventQueue::new();
+        self.schedule_initial(&mut queue, streams);
         let bar = crate::cli::progress::bar(progress, self.end.0 / 1_000_000, "ms simulated");
         loop {
-            let tk = self.queue.peek_time().filter(|t| *t <= self.end);
+            if let Some(err) = self.failure.take() {
+                return Err(err);
+            }
+            let tk = queue.peek_time().filter(|t| *t <= self.end);
             let tm = self.medium.next_wakeup_ns().map(SimTime).filter(|t| *t <= self.end);
             match (tk, tm) {
                 (None, None) => break,
                 (_, Some(m)) if tk.is_none_or(|k| m <= k) => self.advance_medium(m),
                 _ => {
-                    let Some(ev) = self.queue.pop() else { break };
+                    let Some(ev) = queue.pop() else { break };
                     bar.set_position(ev.time.0 / 1_000_000);
                     self.log.record(ev.time, ev.seq, ev.payload.to_string());
-                    self.handle(ev.time, ev.payload)?;
+                    self.handle(&ev.payload, &mut Context::new(ev.time, &mut queue));
                 }
             }
         }
         bar.finish_and_clear();
-        Ok(())
+        self.failure.take().map_or(Ok(()), Err)
     }
 
     fn advance_medium(&mut self, until: SimTime) {
@@ -297,19 +304,46 @@ impl<'a> Sim<'a> {
             .filter(|p| (p.x_m - me.x_m).hypot(p.y_m - me.y_m) <= self.scn.channel.range_m)
             .count() as u64
     }
+}
 
-    fn handle(&mut self, now: SimTime, ev: Event) -> Result<(), RunError> {
-        match ev {
-            Event::LidarSweep { cav } => self.on_lidar(now, cav)?,
-            Event::Gnss { cav } => self.on_gnss(now, cav),
-            Event::Odometry { cav } => self.on_odometry(now, cav),
-            Event::Beacon { cav } => self.on_beacon(now, cav),
-            Event::RawShareReady { cav, sweep_ns } => self.on_raw_ready(now, cav, sweep_ns),
-            Event::FrontEndReady { cav, sweep_ns } => self.on_front_end(now, cav, sweep_ns),
-            Event::SelectDeadline { cav, sweep_ns } => self.on_select(now, cav, sweep_ns),
-            Event::FuseDeadline { cav, sweep_ns } => self.on_fuse(now, cav, sweep_ns),
-            Event::GroundTruth => self.on_ground_truth(now)?,
+/// Every CAV's stack and the world's periodic sources, as one kernel handler.
+impl Handler<Event> for Sim<'_> {
+    fn handle(&mut self, ev: &Event, ctx: &mut Context<'_, Event>) {
+        let now = ctx.now();
+        let result = match *ev {
+            Event::LidarSweep { cav } => self.on_lidar(ctx, now, cav),
+            Event::GroundTruth => self.on_ground_truth(ctx, now),
+            Event::Gnss { cav } => {
+                self.on_gnss(ctx, now, cav);
+                Ok(())
+            }
+            Event::Odometry { cav } => {
+                self.on_odometry(ctx, now, cav);
+                Ok(())
+            }
+            Event::Beacon { cav } => {
+                self.on_beacon(ctx, now, cav);
+                Ok(())
+            }
+            Event::RawShareReady { cav, sweep_ns } => {
+                self.on_raw_ready(now, cav, sweep_ns);
+                Ok(())
+            }
+            Event::FrontEndReady { cav, sweep_ns } => {
+                self.on_front_end(ctx, now, cav, sweep_ns);
+                Ok(())
+            }
+            Event::SelectDeadline { cav, sweep_ns } => {
+                self.on_select(now, cav, sweep_ns);
+                Ok(())
+            }
+            Event::FuseDeadline { cav, sweep_ns } => {
+                self.on_fuse(now, cav, sweep_ns);
+                Ok(())
+            }
+        };
+        if let Err(e) = result {
+            self.failure.get_or_insert(e);
         }
-        Ok(())
     }
 }

@@ -3,7 +3,10 @@
 use super::driver::{rec_err, RunError, Sim};
 use super::events::Event;
 use super::sensing::WorldSweepContext;
-use crate::kernel::{SimDuration, SimTime};
+use crate::kernel::{Context, SimDuration, SimTime};
+
+/// The kernel context handlers schedule their follow-up events through.
+pub type Ctx<'a> = Context<'a, Event>;
 use crate::protocol::{self, Beacon, MessageKind, BEACON_PATH_POINTS};
 use crate::sensors::KinematicTruth;
 use slammot_channel::{AccessCategory, Destination};
@@ -36,9 +39,11 @@ impl Sim<'_> {
         n
     }
 
-    pub fn on_beacon(&mut self, now: SimTime, cav: usize) {
-        self.queue
-            .schedule(now + Self::period(self.scn.messages.beacon_rate_hz), Event::Beacon { cav });
+    pub fn on_beacon(&mut self, ctx: &mut Ctx<'_>, now: SimTime, cav: usize) {
+        ctx.schedule_at(
+            now + Self::period(self.scn.messages.beacon_rate_hz),
+            Event::Beacon { cav },
+        );
         let v = self.cavs[cav].vehicle;
         let Some(s) = self.world.state(v, now) else { return };
         let info = &self.world.vehicles()[v];
@@ -62,18 +67,23 @@ impl Sim<'_> {
         self.send(now, cav, None, MessageKind::Beacon, now.0, &beacon.encode());
     }
 
-    pub fn on_lidar(&mut self, now: SimTime, cav: usize) -> Result<(), RunError> {
+    pub fn on_lidar(
+        &mut self,
+        ctx: &mut Ctx<'_>,
+        now: SimTime,
+        cav: usize,
+    ) -> Result<(), RunError> {
         let lp = &self.scn.sensors.lidar;
-        self.queue.schedule(now + Self::period(lp.frame_rate_hz), Event::LidarSweep { cav });
+        ctx.schedule_at(now + Self::period(lp.frame_rate_hz), Event::LidarSweep { cav });
         let v = self.cavs[cav].vehicle;
         let Some(start) = self.world.state(v, now) else { return Ok(()) };
-        let ctx = WorldSweepContext {
+        let sweep_ctx = WorldSweepContext {
             world: self.world,
             vehicle: v,
             sensor_z_m: self.index.ground_z_m() + lp.mount_height_m,
             fallback: start.pose,
         };
-        let sweep = self.lidar.sweep(self.index, &ctx, now, &mut self.cavs[cav].lidar_rng);
+        let sweep = self.lidar.sweep(self.index, &sweep_ctx, now, &mut self.cavs[cav].lidar_rng);
         self.sensor_log.lidar(now, cav, &sweep);
         self.export_scan(cav, &sweep.cloud)?;
         if let Some(r) = self.recorder.as_mut() {
@@ -86,12 +96,12 @@ impl Sim<'_> {
                 sweep_end + SimDuration::from_secs_f64(self.scn.messages.raw_processing_ms * 1e-3);
             self.cavs[cav].pending_raw =
                 Some((now.0, Arc::new(slammot_algos::codec::encode_points(&cloud, 1))));
-            self.queue.schedule(ready, Event::RawShareReady { cav, sweep_ns: now.0 });
+            ctx.schedule_at(ready, Event::RawShareReady { cav, sweep_ns: now.0 });
         }
         if self.stack.is_ego[cav] || self.stack.cfg.cooperates() {
             let ready = sweep_end + SimDuration::from_secs_f64(self.stack.cfg.frontend_ms * 1e-3);
             self.cavs[cav].pending_cloud = Some((now.0, start.pose, cloud));
-            self.queue.schedule(ready, Event::FrontEndReady { cav, sweep_ns: now.0 });
+            ctx.schedule_at(ready, Event::FrontEndReady { cav, sweep_ns: now.0 });
         }
         Ok(())
     }
@@ -104,8 +114,8 @@ impl Sim<'_> {
         }
     }
 
-    pub fn on_gnss(&mut self, now: SimTime, cav: usize) {
-        self.queue.schedule(now + self.gnss.period(), Event::Gnss { cav });
+    pub fn on_gnss(&mut self, ctx: &mut Ctx<'_>, now: SimTime, cav: usize) {
+        ctx.schedule_at(now + self.gnss.period(), Event::Gnss { cav });
         let v = self.cavs[cav].vehicle;
         let Some(s) = self.world.state(v, now) else { return };
         let fix =
@@ -116,8 +126,8 @@ impl Sim<'_> {
         fixes[cav].push(super::exports::gnss_pose(now.0, fix.x_m, fix.y_m));
     }
 
-    pub fn on_odometry(&mut self, now: SimTime, cav: usize) {
-        self.queue.schedule(now + self.odometry[cav].period(), Event::Odometry { cav });
+    pub fn on_odometry(&mut self, ctx: &mut Ctx<'_>, now: SimTime, cav: usize) {
+        ctx.schedule_at(now + self.odometry[cav].period(), Event::Odometry { cav });
         let v = self.cavs[cav].vehicle;
         let Some(s) = self.world.state(v, now) else { return };
         let truth =
@@ -126,9 +136,11 @@ impl Sim<'_> {
         self.sensor_log.odometry(cav, &truth, &sample);
     }
 
-    pub fn on_ground_truth(&mut self, now: SimTime) -> Result<(), RunError> {
-        self.queue
-            .schedule(now + Self::period(self.scn.sensors.lidar.frame_rate_hz), Event::GroundTruth);
+    pub fn on_ground_truth(&mut self, ctx: &mut Ctx<'_>, now: SimTime) -> Result<(), RunError> {
+        ctx.schedule_at(
+            now + Self::period(self.scn.sensors.lidar.frame_rate_hz),
+            Event::GroundTruth,
+        );
         self.outputs.ground_truth_times.push(now);
         if let Some(r) = self.recorder.as_mut() {
             super::accounts::record_frame(r, self.world, &self.vehicle_of_node, now)

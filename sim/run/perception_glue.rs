@@ -3,6 +3,7 @@
 
 use super::driver::Sim;
 use super::events::Event;
+use super::handlers::Ctx;
 use crate::kernel::{SimDuration, SimTime};
 use crate::protocol::{Envelope, MessageKind};
 use crate::stack::agent::AgentFrame;
@@ -32,7 +33,7 @@ impl Sim<'_> {
         }
     }
 
-    pub fn on_front_end(&mut self, now: SimTime, cav: usize, sweep_ns: u64) {
+    pub fn on_front_end(&mut self, ctx: &mut Ctx<'_>, now: SimTime, cav: usize, sweep_ns: u64) {
         let Some((stamp, true_pose, cloud)) = self.cavs[cav].pending_cloud.take() else { return };
         if stamp != sweep_ns {
             return;
@@ -45,14 +46,14 @@ impl Sim<'_> {
         if self.stack.is_ego[cav] {
             let cfg = &self.stack.cfg;
             if cfg.cooperates() && self.stack.policy.handshake() != Handshake::None {
-                self.queue.schedule(
+                ctx.schedule_at(
                     now + ms(cfg.select_wait_ms),
                     Event::SelectDeadline { cav, sweep_ns },
                 );
             }
             let fuse_at =
                 SimTime(sweep_ns) + self.lidar.sweep_duration() + ms(cfg.fusion_deadline_ms);
-            self.queue.schedule(fuse_at.max(now), Event::FuseDeadline { cav, sweep_ns });
+            ctx.schedule_at(fuse_at.max(now), Event::FuseDeadline { cav, sweep_ns });
         }
     }
 
