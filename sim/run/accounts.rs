@@ -1,8 +1,8 @@
-//! What a run accumulates while it goes: message counts and bytes per kind, sensor statistics,
-//! and the per-frame recording of ground truth. Plain data, written out by `outputs`.
+//! What a run accumulates while it goes: rejected deliveries, sensor statistics, and the
+//! per-frame recording of ground truth (message counts are in `outcomes`). Plain data, written
+//! out by `outputs`.
 
 use crate::kernel::SimTime;
-use crate::protocol::MessageKind;
 use crate::record::Recorder;
 use crate::scene::PointLabel;
 use crate::sensors::{GnssFix, KinematicTruth, LidarSweep, OdometrySample};
@@ -10,13 +10,9 @@ use crate::world::World;
 use slammot_algos::Pose2;
 use std::collections::BTreeMap;
 
-/// Message counts and bytes per kind as the application sees them.
+/// Deliveries the message decoder refused, and the ground-truth instants of the run.
 #[derive(Debug, Default)]
 pub struct Outputs {
-    /// kind -> (messages, bytes) handed to the radio.
-    pub offered: BTreeMap<&'static str, (u64, u64)>,
-    /// kind -> (messages, bytes) decoded at receivers.
-    pub delivered: BTreeMap<&'static str, (u64, u64)>,
     /// reason -> deliveries rejected by the message decoder.
     pub rejected: BTreeMap<&'static str, u64>,
     pub ground_truth_times: Vec<SimTime>,
@@ -25,18 +21,6 @@ pub struct Outputs {
 impl Outputs {
     pub fn new() -> Self {
         Self::default()
-    }
-
-    pub fn offered(&mut self, kind: MessageKind, bytes: usize) {
-        let e = self.offered.entry(kind.name()).or_default();
-        e.0 += 1;
-        e.1 += bytes as u64;
-    }
-
-    pub fn delivered(&mut self, kind: MessageKind, bytes: usize) {
-        let e = self.delivered.entry(kind.name()).or_default();
-        e.0 += 1;
-        e.1 += bytes as u64;
     }
 
     pub fn rejected(&mut self, reason: &'static str) {

@@ -251,8 +251,7 @@ impl<'a> Sim<'a> {
             ChannelEvent::Delivered { msg, src, receiver, t_ns, latency_ns, payload, tag } => {
                 let what = match crate::protocol::decode(&payload) {
                     Ok(env) => {
-                        self.outputs.delivered(env.kind, payload.len());
-                        self.outcomes.delivered(msg.0, tag, latency_ns);
+                        self.outcomes.delivered(msg.0, tag, latency_ns, payload.len());
                         let verdict = self.deliver(SimTime(t_ns), receiver as usize, &env);
                         format!("ok {} {verdict}", env.kind.name())
                     }

@@ -26,7 +26,6 @@ impl Sim<'_> {
         let seq = self.cavs[cav].next_seq();
         let bytes = protocol::encode(kind, cav as u32, seq, stamp_ns, payload);
         let n = bytes.len();
-        self.outputs.offered(kind, n);
         let ac = match kind {
             MessageKind::Beacon => AccessCategory::Video,
             MessageKind::RawCloud | MessageKind::Features => AccessCategory::BestEffort,
@@ -35,7 +34,7 @@ impl Sim<'_> {
         let dst = to.map_or(Destination::Broadcast, |t| Destination::Unicast(t as u32));
         let expected = if to.is_some() { 1 } else { self.receivers_in_range(cav, now) };
         let id = self.medium.send(now.0, cav as u32, dst, Arc::new(bytes), ac, kind as u64);
-        self.outcomes.sent(id.0, kind as u64, expected);
+        self.outcomes.sent(id.0, kind as u64, expected, n);
         n
     }
 

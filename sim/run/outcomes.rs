@@ -7,7 +7,12 @@ use std::collections::BTreeMap;
 
 #[derive(Debug, Default, Clone)]
 pub struct KindOutcome {
+    /// Messages handed to the radio and their encoded bytes.
+    pub messages_offered: u64,
+    pub bytes_offered: u64,
+    /// Decoded deliveries (one per receiver) and their bytes.
     pub delivered: u64,
+    pub bytes_received: u64,
     /// Receivers in range that did not get the message (radio loss, deadline, budget, faults,
     /// or a corrupted delivery rejected by the checksum).
     pub lost: u64,
@@ -24,9 +29,11 @@ pub struct Outcomes {
 }
 
 impl Outcomes {
-    /// A message handed to the radio, expected at `receivers` CAVs.
-    pub fn sent(&mut self, msg: u64, tag: u64, receivers: u64) {
-        self.kinds.entry(tag).or_default();
+    /// A message of `bytes` handed to the radio, expected at `receivers` CAVs.
+    pub fn sent(&mut self, msg: u64, tag: u64, receivers: u64, bytes: usize) {
+        let e = self.kinds.entry(tag).or_default();
+        e.messages_offered += 1;
+        e.bytes_offered += bytes as u64;
         self.open.insert(msg, (tag, receivers));
     }
 
@@ -39,10 +46,11 @@ impl Outcomes {
         }
     }
 
-    pub fn delivered(&mut self, msg: u64, tag: u64, latency_ns: u64) {
+    pub fn delivered(&mut self, msg: u64, tag: u64, latency_ns: u64, bytes: usize) {
         self.settle(msg, 1);
         let e = self.kinds.entry(tag).or_default();
         e.delivered += 1;
+        e.bytes_received += bytes as u64;
         e.latencies_ns.push(latency_ns);
     }
 

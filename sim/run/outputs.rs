@@ -22,16 +22,14 @@ impl Sim<'_> {
         self.outcomes.add_metrics(&mut m);
         self.eval.add_metrics(&mut m, (self.end.0 / self.eval_frame_ns()) as u32);
         for kind in MessageKind::ALL {
-            let (n_off, b_off) = self.outputs.offered.get(kind.name()).copied().unwrap_or_default();
-            if n_off == 0 {
+            let Some(o) = self.outcomes.kinds.get(&(kind as u64)) else { continue };
+            if o.messages_offered == 0 {
                 continue;
             }
-            let (n_del, b_del) =
-                self.outputs.delivered.get(kind.name()).copied().unwrap_or_default();
-            m.insert(format!("{}_messages_offered", kind.name()), n_off as i64);
-            m.insert(format!("{}_bytes_offered", kind.name()), b_off as i64);
-            m.insert(format!("{}_messages_received", kind.name()), n_del as i64);
-            m.insert(format!("{}_bytes_received", kind.name()), b_del as i64);
+            m.insert(format!("{}_messages_offered", kind.name()), o.messages_offered as i64);
+            m.insert(format!("{}_bytes_offered", kind.name()), o.bytes_offered as i64);
+            m.insert(format!("{}_messages_received", kind.name()), o.delivered as i64);
+            m.insert(format!("{}_bytes_received", kind.name()), o.bytes_received as i64);
         }
         for (reason, n) in &self.outputs.rejected {
             m.insert(format!("rejected_{reason}"), *n as i64);
