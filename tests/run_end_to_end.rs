@@ -219,11 +219,17 @@ fn recording_of_a_run_reads_back_and_matches_lidar_csv() -> TestResult {
 
     let mut schemas: BTreeMap<String, String> = BTreeMap::new();
     let mut clouds: BTreeMap<String, Vec<CloudMsg>> = BTreeMap::new();
+    let mut tf_edges: std::collections::BTreeSet<(String, String)> = Default::default();
     for msg in mcap::MessageStream::new(&bytes)? {
         let msg = msg?;
         let topic = msg.channel.topic.clone();
         let schema = msg.channel.schema.as_ref().ok_or("channel without schema")?;
         schemas.insert(topic.clone(), schema.name.clone());
+        if topic == "/tf" {
+            let json: Value = serde_json::from_slice(&msg.data)?;
+            let edge = |k: &str| json[k].as_str().unwrap_or_default().to_string();
+            tf_edges.insert((edge("parent_frame_id"), edge("child_frame_id")));
+        }
         if topic.ends_with("/lidar") {
             let json: Value = serde_json::from_slice(&msg.data)?;
             let points = cloud_points(&json, &topic)?;
@@ -240,6 +246,12 @@ fn recording_of_a_run_reads_back_and_matches_lidar_csv() -> TestResult {
     want.extend(names.iter().map(|n| (format!("/cav/{n}/lidar"), "foxglove.PointCloud")));
     for (topic, schema) in &want {
         assert_eq!(schemas.get(topic).map(String::as_str), Some(*schema), "seed {seed}: {topic}");
+    }
+    // Every cloud's frame is placed: world -> cav/<name>/base -> cav/<name>/lidar.
+    for n in &names {
+        let (base, lidar) = (format!("cav/{n}/base"), format!("cav/{n}/lidar"));
+        assert!(tf_edges.contains(&("world".into(), base.clone())), "no world -> {base}");
+        assert!(tf_edges.contains(&(base.clone(), lidar.clone())), "no {base} -> {lidar}");
     }
 
     let csv_names = cav_names(&out_dir)?;

@@ -81,15 +81,14 @@ impl SensorLog {
     }
 }
 
-/// Records vehicles and poses of one ground-truth instant.
-pub fn record_frame(
+/// Records the vehicle boxes of one ground-truth instant (the CAV frames go with their sweeps).
+pub fn record_vehicles(
     r: &mut Recorder<std::io::BufWriter<std::fs::File>>,
     world: &World,
-    cav_vehicles: &[usize],
     t: SimTime,
 ) -> Result<(), crate::record::RecordError> {
-    let boxes = world.boxes_at(t);
-    let items: Vec<(String, slammot_algos::Box3, [f32; 4])> = boxes
+    let items: Vec<(String, slammot_algos::Box3, [f32; 4])> = world
+        .boxes_at(t)
         .iter()
         .map(|b| {
             let info = &world.vehicles()[b.vehicle_id as usize];
@@ -97,17 +96,5 @@ pub fn record_frame(
             (info.name.clone(), b.box3, rgba)
         })
         .collect();
-    r.vehicles(t.0, &items)?;
-    for &v in cav_vehicles {
-        if let Some(s) = world.state(v, t) {
-            let name = &world.vehicles()[v].name;
-            r.transform(
-                t.0,
-                "world",
-                &format!("cav/{name}/base"),
-                slammot_algos::Pose3::new(s.pose, 0.0),
-            )?;
-        }
-    }
-    Ok(())
+    r.vehicles(t.0, &items)
 }

@@ -9,6 +9,7 @@ use crate::kernel::{Context, SimDuration, SimTime};
 pub type Ctx<'a> = Context<'a, Event>;
 use crate::protocol::{self, Beacon, MessageKind, BEACON_PATH_POINTS};
 use crate::sensors::KinematicTruth;
+use slammot_algos::{Pose2, Pose3};
 use slammot_channel::{AccessCategory, Destination};
 use std::sync::Arc;
 
@@ -86,7 +87,12 @@ impl Sim<'_> {
         self.sensor_log.lidar(now, cav, &sweep);
         self.export_scan(cav, &sweep.cloud)?;
         if let Some(r) = self.recorder.as_mut() {
-            r.point_cloud(now.0, &self.cavs[cav].name, &sweep.cloud).map_err(rec_err)?;
+            // The cloud's frame `cav/<name>/lidar`, placed at the sweep start, then the cloud.
+            let name = &self.cavs[cav].name;
+            let base = Pose3::new(start.pose, self.index.ground_z_m());
+            let mount = Pose3::new(Pose2::IDENTITY, lp.mount_height_m);
+            r.cav_frames(now.0, name, base, mount).map_err(rec_err)?;
+            r.point_cloud(now.0, name, &sweep.cloud).map_err(rec_err)?;
         }
         let sweep_end = now + self.lidar.sweep_duration();
         let cloud = Arc::new(sweep.cloud);
@@ -142,8 +148,7 @@ impl Sim<'_> {
         );
         self.outputs.ground_truth_times.push(now);
         if let Some(r) = self.recorder.as_mut() {
-            super::accounts::record_frame(r, self.world, &self.vehicle_of_node, now)
-                .map_err(rec_err)?;
+            super::accounts::record_vehicles(r, self.world, now).map_err(rec_err)?;
         }
         Ok(())
     }

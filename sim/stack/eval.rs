@@ -49,7 +49,6 @@ impl Evaluation {
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
     pub fn frame(
         &mut self,
         ego: u32,
