@@ -7,8 +7,8 @@ use super::handlers::Ctx;
 use crate::kernel::{SimDuration, SimTime};
 use crate::protocol::{Envelope, MessageKind};
 use crate::stack::agent::AgentFrame;
+use crate::stack::perception::Exchange;
 use crate::stack::Outgoing;
-use slammot_algos::perception::selection::Handshake;
 use slammot_algos::perception::BevDetector;
 use slammot_algos::OrientedBox;
 use std::sync::Arc;
@@ -45,7 +45,7 @@ impl Sim<'_> {
         self.send_outgoing(now, out);
         if self.stack.is_ego[cav] {
             let cfg = &self.stack.cfg;
-            if cfg.cooperates() && self.stack.policy.handshake() != Handshake::None {
+            if self.stack.exchange() == Exchange::Handshake {
                 ctx.schedule_at(
                     now + ms(cfg.select_wait_ms),
                     Event::SelectDeadline { cav, sweep_ns },

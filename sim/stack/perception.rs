@@ -67,7 +67,32 @@ fn f64_le(b: &[u8]) -> Option<f64> {
     Some(f64::from_le_bytes(a))
 }
 
+/// How a policy's messages flow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Exchange {
+    /// No cooperation.
+    Alone,
+    /// Every CAV broadcasts its payload unasked (early, late, full, where2comm).
+    Broadcast,
+    /// The ego opens a first round, then selects (when2com, who2com, ce).
+    Handshake,
+    /// The ego asks chosen vehicles directly with its request map (pr-selected).
+    Direct,
+}
+
 impl PerceptionStack {
+    /// The message flow of the configured policy.
+    pub fn exchange(&self) -> Exchange {
+        if !self.cfg.cooperates() {
+            return Exchange::Alone;
+        }
+        match (self.policy.handshake(), self.policy.sends_request_map()) {
+            (Handshake::None, false) => Exchange::Broadcast,
+            (Handshake::None, true) => Exchange::Direct,
+            _ => Exchange::Handshake,
+        }
+    }
+
     pub fn grid(&self) -> BevGrid {
         self.detector.params.pillars.grid
     }
@@ -96,10 +121,8 @@ impl PerceptionStack {
         let mut out = Vec::new();
         let own =
             Prefix { target: BROADCAST, ego_stamp_ns: frame.stamp_ns, sender_pose: frame.believed };
-        if self.cfg.cooperates()
-            && self.policy.handshake() == Handshake::None
-            && self.cfg.policy != "pr-selected"
-        {
+        let exchange = self.exchange();
+        if exchange == Exchange::Broadcast {
             let view = NeighbourView {
                 features: &frame.front_end.features,
                 confidence: &frame.front_end.confidence,
@@ -112,17 +135,17 @@ impl PerceptionStack {
                 out.push(o);
             }
         }
-        if self.is_ego[c] && self.cfg.cooperates() {
+        if self.is_ego[c] && exchange != Exchange::Alone {
             let request = if self.policy.sends_request_map() {
                 let g = self.grid();
                 codec::encode_quantized(g.rows(), g.cols(), &frame.front_end.request)
             } else {
                 Vec::new()
             };
-            if self.policy.handshake() != Handshake::None {
+            if exchange == Exchange::Handshake {
                 let body = [&[0u8][..], &request].concat();
                 out.push(Self::out(cav, None, MessageKind::PerceptionRequest, own, &body, 0));
-            } else if self.cfg.policy == "pr-selected" {
+            } else if exchange == Exchange::Direct {
                 for to in self.pr_targets(cav) {
                     let p = Prefix { target: to, ..own };
                     let body = [&[1u8][..], &request].concat();
