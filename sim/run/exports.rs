@@ -21,7 +21,7 @@ fn write_with(
 ) -> Result<(), RunError> {
     let mut buf = Vec::new();
     f(&mut buf).map_err(|e| io_err(path, e))?;
-    std::fs::write(path, buf).map_err(|err| RunError::Io { path: path.to_path_buf(), err })
+    super::outputs::write_file_at(path, &buf)
 }
 
 impl Sim<'_> {
