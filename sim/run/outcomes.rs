@@ -3,6 +3,7 @@
 
 use crate::protocol::MessageKind;
 use crate::sweep::Metrics;
+use slammot_channel::stats::percentile_ns;
 use std::collections::BTreeMap;
 
 #[derive(Debug, Default, Clone)]
@@ -84,34 +85,13 @@ impl Outcomes {
             let total = o.delivered + o.lost + waiting;
             let ratio = if total > 0 { o.delivered as f64 / total as f64 } else { f64::NAN };
             m.insert(format!("{name}_delivery_ratio"), ratio);
-            let mut lat = o.latencies_ns.clone();
-            lat.sort_unstable();
             for (q, label) in [(0.50, "p50"), (0.95, "p95"), (0.99, "p99")] {
-                m.insert(format!("{name}_latency_{label}_ms"), percentile_ms(&lat, q));
+                let p_ns = percentile_ns(&o.latencies_ns, q);
+                m.insert(
+                    format!("{name}_latency_{label}_ms"),
+                    p_ns.map_or(f64::NAN, |v| v as f64 * 1e-6),
+                );
             }
         }
-    }
-}
-
-/// Nearest-rank percentile of sorted samples [ms]; NaN without samples.
-pub fn percentile_ms(sorted_ns: &[u64], q: f64) -> f64 {
-    if sorted_ns.is_empty() {
-        return f64::NAN;
-    }
-    let rank = ((q * sorted_ns.len() as f64).ceil() as usize).clamp(1, sorted_ns.len());
-    sorted_ns[rank - 1] as f64 * 1e-6
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn nearest_rank() {
-        let v: Vec<u64> = (1..=100).map(|i| i * 1_000_000).collect();
-        assert_eq!(percentile_ms(&v, 0.5), 50.0);
-        assert_eq!(percentile_ms(&v, 0.95), 95.0);
-        assert_eq!(percentile_ms(&v, 1.0), 100.0);
-        assert!(percentile_ms(&[], 0.5).is_nan());
     }
 }
