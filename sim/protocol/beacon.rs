@@ -1,6 +1,7 @@
 //! Beacon payload: a CAM-like status message (pose, velocity, size, pose uncertainty and a
 //! short path history), about 300 bytes with the envelope.
 
+use slammot_algos::codec::{Reader, Writer};
 use slammot_algos::Pose2;
 
 /// Number of past positions carried in the path history.
@@ -23,57 +24,50 @@ pub struct Beacon {
 
 const BYTES: usize = 8 + 8 + 4 + 5 * 4 + 6 * 4 + BEACON_PATH_POINTS * 8;
 
-fn f32_at(b: &[u8], at: usize) -> f32 {
-    let mut a = [0u8; 4];
-    a.copy_from_slice(&b[at..at + 4]);
-    f32::from_le_bytes(a)
-}
-
-fn f64_at(b: &[u8], at: usize) -> f64 {
-    let mut a = [0u8; 8];
-    a.copy_from_slice(&b[at..at + 8]);
-    f64::from_le_bytes(a)
-}
-
 impl Beacon {
     pub fn encode(&self) -> Vec<u8> {
-        let mut out = Vec::with_capacity(BYTES);
-        out.extend_from_slice(&self.pose.x_m.to_le_bytes());
-        out.extend_from_slice(&self.pose.y_m.to_le_bytes());
-        out.extend_from_slice(&(self.pose.yaw_rad as f32).to_le_bytes());
+        let mut w = Writer { buf: Vec::with_capacity(BYTES) };
+        w.f64(self.pose.x_m);
+        w.f64(self.pose.y_m);
+        w.f32(self.pose.yaw_rad as f32);
         for v in [self.speed_mps, self.yaw_rate_rps, self.accel_mps2, self.length_m, self.width_m] {
-            out.extend_from_slice(&v.to_le_bytes());
+            w.f32(v);
         }
         for v in self.pose_cov {
-            out.extend_from_slice(&v.to_le_bytes());
+            w.f32(v);
         }
         for p in self.path_history {
-            out.extend_from_slice(&p[0].to_le_bytes());
-            out.extend_from_slice(&p[1].to_le_bytes());
+            w.f32(p[0]);
+            w.f32(p[1]);
         }
-        out
+        w.buf
     }
 
-    /// Decodes a beacon payload; `None` when the length is wrong.
+    /// Decodes a beacon payload; `None` when the length is wrong or a value is not finite.
     pub fn decode(b: &[u8]) -> Option<Beacon> {
-        if b.len() != BYTES {
-            return None;
+        let mut r = Reader::new(b);
+        let (x_m, y_m, yaw) = (r.f64().ok()?, r.f64().ok()?, r.f32().ok()?);
+        let mut scalars = [0f32; 5];
+        for v in scalars.iter_mut() {
+            *v = r.f32().ok()?;
         }
         let mut pose_cov = [0f32; 6];
-        for (i, c) in pose_cov.iter_mut().enumerate() {
-            *c = f32_at(b, 40 + 4 * i);
+        for c in pose_cov.iter_mut() {
+            *c = r.f32().ok()?;
         }
         let mut path_history = [[0f32; 2]; BEACON_PATH_POINTS];
-        for (i, p) in path_history.iter_mut().enumerate() {
-            *p = [f32_at(b, 64 + 8 * i), f32_at(b, 68 + 8 * i)];
+        for p in path_history.iter_mut() {
+            *p = [r.f32().ok()?, r.f32().ok()?];
         }
+        r.finish().ok()?;
+        let [speed_mps, yaw_rate_rps, accel_mps2, length_m, width_m] = scalars;
         Some(Beacon {
-            pose: Pose2::new(f64_at(b, 0), f64_at(b, 8), f64::from(f32_at(b, 16))),
-            speed_mps: f32_at(b, 20),
-            yaw_rate_rps: f32_at(b, 24),
-            accel_mps2: f32_at(b, 28),
-            length_m: f32_at(b, 32),
-            width_m: f32_at(b, 36),
+            pose: Pose2::new(x_m, y_m, f64::from(yaw)),
+            speed_mps,
+            yaw_rate_rps,
+            accel_mps2,
+            length_m,
+            width_m,
             pose_cov,
             path_history,
         })

@@ -62,11 +62,6 @@ pub struct PerceptionStack {
     pub ego_sizes_m: Vec<[f64; 2]>,
 }
 
-fn f64_le(b: &[u8]) -> Option<f64> {
-    let a: [u8; 8] = b.get(..8)?.try_into().ok()?;
-    Some(f64::from_le_bytes(a))
-}
-
 /// How a policy's messages flow.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Exchange {
@@ -283,7 +278,7 @@ impl PerceptionStack {
         let Some(pending) = agent.pending.get_mut(&prefix.ego_stamp_ns) else { return Ok(()) };
         let (tag, rest) = body.split_first().ok_or("empty reply")?;
         let reply = match tag {
-            0 => Reply::MatchScore(f64_le(rest).ok_or("short score")?),
+            0 => Reply::MatchScore(codec::Reader::new(rest).f64().map_err(|e| e.to_string())?),
             1 => {
                 let mask = codec::decode_mask(rest).map_err(|e| e.to_string())?;
                 if mask.rows != g.rows() || mask.cols != g.cols() {

@@ -13,7 +13,7 @@
 //! `ego_stamp_ns` names the ego frame a request or answer belongs to; broadcasts carry the
 //! sender's own sweep stamp there.
 
-use slammot_algos::codec::CodecError;
+use slammot_algos::codec::{CodecError, Reader, Writer};
 use slammot_algos::Pose2;
 
 pub const BROADCAST: u32 = u32::MAX;
@@ -28,41 +28,25 @@ pub struct Prefix {
 }
 
 pub fn encode(prefix: &Prefix, body: &[u8]) -> Vec<u8> {
-    let mut out = Vec::with_capacity(PREFIX_BYTES + body.len());
-    out.extend_from_slice(&prefix.target.to_le_bytes());
-    out.extend_from_slice(&prefix.ego_stamp_ns.to_le_bytes());
-    for v in [prefix.sender_pose.x_m, prefix.sender_pose.y_m, prefix.sender_pose.yaw_rad] {
-        out.extend_from_slice(&v.to_le_bytes());
+    let mut w = Writer { buf: Vec::with_capacity(PREFIX_BYTES + body.len()) };
+    w.u32(prefix.target);
+    w.u64(prefix.ego_stamp_ns);
+    let p = prefix.sender_pose;
+    for v in [p.x_m, p.y_m, p.yaw_rad] {
+        w.f64(v);
     }
-    out.extend_from_slice(body);
-    out
+    w.buf.extend_from_slice(body);
+    w.buf
 }
 
-fn f64_at(b: &[u8], at: usize) -> f64 {
-    let mut a = [0u8; 8];
-    a.copy_from_slice(&b[at..at + 8]);
-    f64::from_le_bytes(a)
-}
-
-/// Splits a payload into its prefix and body; never panics.
+/// Splits a payload into its prefix and body; never panics (non-finite poses are rejected).
 pub fn decode(bytes: &[u8]) -> Result<(Prefix, &[u8]), CodecError> {
-    if bytes.len() < PREFIX_BYTES {
-        return Err(CodecError::invalid("perception prefix", format!("{} bytes", bytes.len())));
-    }
-    let mut t = [0u8; 4];
-    t.copy_from_slice(&bytes[0..4]);
-    let mut s = [0u8; 8];
-    s.copy_from_slice(&bytes[4..12]);
-    let pose = Pose2 { x_m: f64_at(bytes, 12), y_m: f64_at(bytes, 20), yaw_rad: f64_at(bytes, 28) };
-    if !(pose.x_m.is_finite() && pose.y_m.is_finite() && pose.yaw_rad.is_finite()) {
-        return Err(CodecError::invalid("perception prefix", "non-finite sender pose"));
-    }
-    let prefix = Prefix {
-        target: u32::from_le_bytes(t),
-        ego_stamp_ns: u64::from_le_bytes(s),
-        sender_pose: pose,
-    };
-    Ok((prefix, &bytes[PREFIX_BYTES..]))
+    let mut r = Reader::new(bytes);
+    let target = r.u32()?;
+    let ego_stamp_ns = r.u64()?;
+    let sender_pose = Pose2 { x_m: r.f64()?, y_m: r.f64()?, yaw_rad: r.f64()? };
+    let body = r.take(r.remaining())?;
+    Ok((Prefix { target, ego_stamp_ns, sender_pose }, body))
 }
 
 #[cfg(test)]

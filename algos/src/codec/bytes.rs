@@ -28,6 +28,9 @@ impl Writer {
     pub fn f32(&mut self, v: f32) {
         self.buf.extend_from_slice(&v.to_le_bytes());
     }
+    pub fn f64(&mut self, v: f64) {
+        self.buf.extend_from_slice(&v.to_le_bytes());
+    }
     /// Unsigned LEB128.
     pub fn varint(&mut self, mut v: u64) {
         loop {
@@ -97,6 +100,18 @@ impl<'a> Reader<'a> {
             Err(CodecError::invalid(
                 "float",
                 format!("non-finite value at offset {}", self.pos - 4),
+            ))
+        }
+    }
+    /// A finite f64 (NaN and infinities are rejected).
+    pub fn f64(&mut self) -> Result<f64, CodecError> {
+        let v = f64::from_le_bytes(self.array()?);
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(CodecError::invalid(
+                "float",
+                format!("non-finite value at offset {}", self.pos - 8),
             ))
         }
     }
