@@ -62,7 +62,7 @@ fn hardest_braking(w: &World) -> (f64, String, f64) {
 fn bundled_scenarios_never_overlap() {
     for path in BUNDLED {
         for seed in 1..=5 {
-            let w = World::new(&bundled(path, seed, None)).unwrap_or_else(|e| panic!("{e}"));
+            let w = World::new(&bundled(path, seed, None), seed).unwrap_or_else(|e| panic!("{e}"));
             let (iou, t, a, b) = worst_overlap(&w);
             let names = (&w.vehicles()[a].name, &w.vehicles()[b].name);
             assert!(iou == 0.0, "{path} seed {seed}: {names:?} overlap, IoU {iou:.4} at {t:.2} s");
@@ -78,8 +78,8 @@ fn bundled_scenarios_never_overlap() {
 
 #[test]
 fn seeds_change_the_traffic() {
-    let a = World::new(&bundled(BUNDLED[2], 1, None)).expect("world");
-    let b = World::new(&bundled(BUNDLED[2], 2, None)).expect("world");
+    let a = World::new(&bundled(BUNDLED[2], 1, None), 1).expect("world");
+    let b = World::new(&bundled(BUNDLED[2], 2, None), 2).expect("world");
     let t = SimTime::from_secs_f64(10.0);
     let moved = (0..a.vehicles().len()).filter(|&v| a.state(v, t) != b.state(v, t)).count();
     assert!(moved > a.vehicles().len() / 2, "seed 1 vs 2: only {moved} vehicles differ at 10 s");
@@ -89,7 +89,7 @@ fn seeds_change_the_traffic() {
 fn bundled_routes_are_completed() {
     for path in BUNDLED {
         // Long enough for every vehicle to drive its route: a gridlock would show here.
-        let w = World::new(&bundled(path, 1, Some(120.0))).unwrap_or_else(|e| panic!("{e}"));
+        let w = World::new(&bundled(path, 1, Some(120.0)), 1).unwrap_or_else(|e| panic!("{e}"));
         for v in w.vehicles() {
             assert!(
                 w.route_completed(v.id),
@@ -105,7 +105,7 @@ fn bundled_routes_are_completed() {
 #[test]
 fn bundled_cavs_stay_within_comm_range_most_of_the_time() {
     for path in BUNDLED {
-        let w = World::new(&bundled(path, 1, None)).unwrap_or_else(|e| panic!("{e}"));
+        let w = World::new(&bundled(path, 1, None), 1).unwrap_or_else(|e| panic!("{e}"));
         let cavs = w.cav_ids();
         assert!((3..=5).contains(&cavs.len()), "{path}: {} CAVs", cavs.len());
         let others = w.vehicles().len() - cavs.len();
@@ -180,7 +180,7 @@ desired_speed_mps = 10
 
 #[test]
 fn side_road_vehicles_stop_and_queue_for_priority_traffic() {
-    let w = World::new(&parse_scenario(YIELD, "yield.toml").expect("valid")).expect("world");
+    let w = World::new(&parse_scenario(YIELD, "yield.toml").expect("valid"), 1).expect("world");
     let times: Vec<SimTime> = (0..=2000).map(|k| SimTime(k * 10_000_000)).collect();
     // The side car is about 25 m from the crossing at 10 m/s, the first main car 45 m, a
     // second one 15 m behind it: without the rule the side car would cut in. It must come to
@@ -218,11 +218,27 @@ fn side_road_vehicles_stop_and_queue_for_priority_traffic() {
 }
 
 #[test]
+fn the_run_seed_reaches_the_traffic() {
+    // One scenario file (its `scenario.seed` unchanged), two run seeds: `--seed 7` and `--seed 8`
+    // must give different traffic, and the same run seed the same traffic.
+    let scn = bundled(BUNDLED[0], 1, None);
+    let times: Vec<SimTime> = (0..=40).map(|k| SimTime(k * 500_000_000)).collect();
+    let csv = |seed: u64| {
+        let w = World::new(&scn, seed).expect("world");
+        let mut out = Vec::new();
+        slammot::world::write_ground_truth_csv(&w, &times, &mut out).expect("write");
+        out
+    };
+    assert_ne!(csv(7), csv(8), "run seeds 7 and 8 gave identical ground truth");
+    assert_eq!(csv(7), csv(7));
+}
+
+#[test]
 fn same_scenario_gives_identical_states() {
     let path = "scenarios/intersection.toml";
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let a = World::new(&load_scenario(&root.join(path)).expect("valid")).expect("world");
-    let b = World::new(&load_scenario(&root.join(path)).expect("valid")).expect("world");
+    let a = World::new(&load_scenario(&root.join(path)).expect("valid"), 1).expect("world");
+    let b = World::new(&load_scenario(&root.join(path)).expect("valid"), 1).expect("world");
     let mut csv_a = Vec::new();
     let mut csv_b = Vec::new();
     let times: Vec<SimTime> = (0..=400).map(|k| SimTime(k * 50_000_000 + 3)).collect();
@@ -266,7 +282,7 @@ fn bundled_static_objects_stay_off_the_lanes() {
     // Half the widest vehicle (truck, 2.5 m) plus 0.3 m.
     let clear_m = 1.55;
     for path in BUNDLED {
-        let w = World::new(&bundled(path, 1, None)).expect("world");
+        let w = World::new(&bundled(path, 1, None), 1).expect("world");
         let scene = w.static_scene();
         assert!(scene.objects.len() >= 15, "{path}: only {} static objects", scene.objects.len());
         for (l, line) in w.lane_polylines(0.5).iter().enumerate() {
@@ -290,7 +306,7 @@ fn bundled_static_objects_stay_off_the_lanes() {
 
 #[test]
 fn ground_truth_csv_has_one_row_per_present_vehicle() {
-    let w = World::new(&bundled(BUNDLED[0], 1, None)).expect("world");
+    let w = World::new(&bundled(BUNDLED[0], 1, None), 1).expect("world");
     let times = [SimTime::ZERO, SimTime::from_secs_f64(10.0)];
     let mut out = Vec::new();
     slammot::world::write_ground_truth_csv(&w, &times, &mut out).expect("write");

@@ -68,7 +68,7 @@ pub(super) fn rec_err(e: impl std::fmt::Display) -> RunError {
 /// Runs a scenario to its end.
 pub fn run(scn: &Scenario, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     let seed = opts.seed.unwrap_or(scn.scenario.seed);
-    let world = World::new(scn).map_err(|e| RunError::World(e.to_string()))?;
+    let world = World::new(scn, seed).map_err(|e| RunError::World(e.to_string()))?;
     let index =
         StaticIndex::new(world.static_scene()).map_err(|e| RunError::Sensors(e.to_string()))?;
     let mut sim = Sim::new(scn, &world, &index, seed, opts)?;

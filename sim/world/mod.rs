@@ -73,8 +73,10 @@ pub struct World {
 }
 
 impl World {
-    /// Builds lanes, static scene and the whole traffic of a validated scenario.
-    pub fn new(sc: &Scenario) -> Result<World, WorldError> {
+    /// Builds lanes, static scene and the whole traffic of a validated scenario; the traffic's
+    /// random variation derives from the run's master `seed` (not from `scenario.seed`, which is
+    /// only the default seed of a run).
+    pub fn new(sc: &Scenario, seed: u64) -> Result<World, WorldError> {
         let step_ns = sc.traffic.step_ms.saturating_mul(1_000_000);
         let duration = SimDuration::from_secs_f64(sc.scenario.duration_s);
         if step_ns == 0 || duration == SimDuration::ZERO {
@@ -99,7 +101,7 @@ impl World {
             conflict::conflict_zones(&lanes, w_max + sc.traffic.junction.lateral_clearance_m);
         let n_steps = (duration.as_nanos() / step_ns) as usize + 1;
         let dt_s = step_ns as f64 * 1e-9;
-        let sc = &jittered(sc);
+        let sc = &jittered(sc, seed);
         let tracks = traffic::simulate(sc, &lanes, &routes, &zones, n_steps, dt_s);
         let vehicles = sc
             .traffic
@@ -220,9 +222,9 @@ impl World {
 
 /// The scenario with each vehicle's seeded desired-speed and start-time variation applied
 /// (the only randomness of the traffic).
-fn jittered(sc: &Scenario) -> Scenario {
+fn jittered(sc: &Scenario, seed: u64) -> Scenario {
     use rand::Rng;
-    let streams = crate::kernel::RngStreams::new(sc.scenario.seed);
+    let streams = crate::kernel::RngStreams::new(seed);
     let mut out = sc.clone();
     let t = &sc.traffic;
     let duration_s = sc.scenario.duration_s;
