@@ -1,9 +1,9 @@
 //! `slammot`: a deterministic discrete-event simulator for communication-efficient cooperative
 //! SLAMMOT over a lossy, bandwidth-limited V2V channel.
 
-pub mod cli;
 pub mod config;
 pub mod kernel;
+pub mod local;
 pub mod protocol;
 pub mod provenance;
 pub mod record;
@@ -11,6 +11,6 @@ pub mod run;
 pub mod scenario;
 pub mod scene;
 pub mod sensors;
-pub mod stack;
 pub mod sweep;
+pub mod vehicle;
 pub mod world;

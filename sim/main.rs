@@ -1,7 +1,10 @@
-//! The `slammot` binary: a thin layer over the library (see `slammot::cli`).
+//! The `slammot` binary: the command-line interface (`cli/`) over the library. The library has
+//! no CLI module; progress reaches the bars here through the library's callbacks.
 
 use clap::Parser;
 
+mod cli;
+
 fn main() -> std::process::ExitCode {
-    slammot::cli::main_with(slammot::cli::Cli::parse())
+    cli::main_with(cli::Cli::parse())
 }

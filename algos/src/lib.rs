@@ -10,11 +10,13 @@
 //!      |
 //!      +--> (odometry, place recognition, relative pose, factor graph, tracking: later stages)
 //!
+//!  localization: PoseSource (oracle, noisy, constant-offset; later the cooperative SLAM estimate)
 //!  geometry: Pose2 (SE(2)), Pose3 (SE(2) + height), OrientedBox / Box3, rotated BEV IoU
 //! ```
 
 pub mod codec;
 pub mod geometry;
+pub mod localization;
 pub mod perception;
 
 pub use geometry::{bev_iou, Box3, LidarPoint, OrientedBox, PointCloud, Pose2, Pose3};

@@ -453,12 +453,12 @@ fn front_end_is_deterministic() {
 fn baseline_policies_run_their_protocols() {
     use slammot_algos::perception::fusion::merge_clouds;
     use slammot_algos::perception::selection::{
-        policy_by_name, Early, Late, PrSelected, PrSelectedParams, Where2comm,
+        Early, Late, PolicyKind, PrSelected, PrSelectedParams, Where2comm,
     };
     let seed = 11;
     let c = coop_scene(seed);
     // none: nothing selected.
-    let none = policy_by_name("none").map(|p| run_policy(&c, p.as_ref()));
+    let none = Some(run_policy(&c, PolicyKind::None.build(None, Vec::new()).as_ref()));
     assert_eq!(none.map(|(r, b)| (r.len(), b)), Some((0, 0)));
     // where2comm: sparse confident cells from both neighbours, no request.
     let (w2c, w2c_bytes) = run_policy(&c, &Where2comm::default());

@@ -2,7 +2,7 @@
 
 use super::args::ChannelArgs;
 use super::CliError;
-use crate::scenario::load_scenario;
+use slammot::scenario::load_scenario;
 use slammot_channel::{link_budget, ChannelConfig};
 
 pub fn run(a: ChannelArgs) -> Result<(), CliError> {

@@ -14,3 +14,15 @@ pub fn bar(show: bool, len: u64, unit: &str) -> ProgressBar {
     b.set_style(style);
     b
 }
+
+/// A bar fed by a run's progress callback (simulated ms done of the total).
+pub fn run_callback(unit: &'static str) -> slammot::run::ProgressFn {
+    let b = bar(true, 0, unit);
+    std::sync::Arc::new(move |done, total| {
+        b.set_length(total);
+        b.set_position(done);
+        if done >= total {
+            b.finish_and_clear();
+        }
+    })
+}

@@ -2,9 +2,9 @@
 
 use super::args::RunArgs;
 use super::CliError;
-use crate::kernel::EventLog;
-use crate::run::{run as run_scenario, RunOptions};
-use crate::scenario::load_scenario;
+use slammot::kernel::EventLog;
+use slammot::run::{run as run_scenario, RunOptions};
+use slammot::scenario::load_scenario;
 use std::path::PathBuf;
 
 pub fn run(a: RunArgs) -> Result<(), CliError> {
@@ -14,7 +14,7 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         out_dir: a.out.clone(),
         record: a.record.clone(),
         keep_event_records: a.check_determinism,
-        progress: !a.quiet,
+        progress: (!a.quiet).then(|| super::progress::run_callback("ms simulated")),
     };
     let first = run_scenario(&scn, &opts).map_err(|e| CliError::failed(e.to_string()))?;
     println!(

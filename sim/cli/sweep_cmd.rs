@@ -2,10 +2,10 @@
 
 use super::args::{PlotArgs, SweepArgs};
 use super::CliError;
-use crate::config::PlotSpec;
-use crate::run::{run as run_scenario, RunOptions};
-use crate::scenario::parse_scenario_with_overrides;
-use crate::sweep::{self, ExecOptions, Metrics, RunSpec, Runner};
+use slammot::config::PlotSpec;
+use slammot::run::{run as run_scenario, RunOptions};
+use slammot::scenario::parse_scenario_with_overrides;
+use slammot::sweep::{self, ExecOptions, Metrics, RunSpec, Runner};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 

@@ -16,5 +16,5 @@ pub mod section;
 
 pub use messages::MessagesConfig;
 pub use output::{OutputConfig, PlotSpec};
-pub use perception::{default_budget, PerceptionConfig, PoseMode, PoseNoise, POLICIES};
+pub use perception::PerceptionConfig;
 pub use section::{from_section, SectionError};

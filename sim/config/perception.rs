@@ -3,24 +3,23 @@
 
 use super::section::{from_section, SectionError};
 use serde::{Deserialize, Serialize};
-use slammot_algos::perception::selection::*;
-
-/// Policies of the perception side (see DESIGN.md, Policies).
-pub const POLICIES: [&str; 9] =
-    ["none", "early", "late", "full", "when2com", "who2com", "where2comm", "ce", "pr-selected"];
+use slammot_algos::localization::{PoseNoise, PoseSourceKind};
+use slammot_algos::perception::fusion::FusionMode;
+use slammot_algos::perception::selection::PolicyKind;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PerceptionConfig {
-    /// One of [`POLICIES`]. `none`: every CAV detects alone.
-    pub policy: String,
+    /// The selection policy (registry: [`PolicyKind`]). `none`: every CAV detects alone.
+    pub policy: PolicyKind,
     /// The policy's budget knob (threshold, top-k or rate; see the policy); absent: the
     /// policy's default (filled in when the section is validated).
     pub budget: Option<f64>,
-    /// Feature fusion: `attention`, `max` or `mean`.
-    pub fusion: String,
-    /// Pose each vehicle believes it has: `perfect`, `noisy` or `constant-offset`.
-    pub pose: PoseMode,
+    /// Feature fusion (registry: [`FusionMode`]): `attention`, `max` or `mean`.
+    pub fusion: FusionMode,
+    /// Pose source of every CAV (registry: [`PoseSourceKind`]): `perfect` (alias `oracle`),
+    /// `noisy` or `constant-offset`.
+    pub pose: PoseSourceKind,
     /// Standard deviation of the pose noise on x and y [m].
     pub pose_sigma_xy_m: f64,
     /// Standard deviation of the pose noise on yaw [deg].
@@ -43,10 +42,10 @@ pub struct PerceptionConfig {
 impl Default for PerceptionConfig {
     fn default() -> Self {
         Self {
-            policy: "none".into(),
+            policy: PolicyKind::None,
             budget: None,
-            fusion: "attention".into(),
-            pose: PoseMode::Perfect,
+            fusion: FusionMode::Attention,
+            pose: PoseSourceKind::Perfect,
             pose_sigma_xy_m: 0.2,
             pose_sigma_yaw_deg: 0.2,
             frontend_ms: 20.0,
@@ -73,18 +72,6 @@ fn non_negative(key: &str, v: f64) -> Result<(), SectionError> {
 impl PerceptionConfig {
     pub fn from_table(t: &toml::Table) -> Result<Self, SectionError> {
         let c: PerceptionConfig = from_section(t, "perception")?;
-        if !POLICIES.contains(&c.policy.as_str()) {
-            return Err(SectionError::new(
-                "perception.policy",
-                format!("'{}' is not one of {}", c.policy, POLICIES.join(", ")),
-            ));
-        }
-        if !["attention", "max", "mean"].contains(&c.fusion.as_str()) {
-            return Err(SectionError::new(
-                "perception.fusion",
-                format!("'{}' is not one of attention, max, mean", c.fusion),
-            ));
-        }
         if let Some(b) = c.budget {
             if b.is_nan() || b < 0.0 {
                 return Err(SectionError::new(
@@ -94,14 +81,14 @@ impl PerceptionConfig {
             }
         }
         let mut c = c;
-        c.budget = c.budget.or_else(|| default_budget(&c.policy));
+        c.budget = c.budget.or_else(|| c.policy.default_budget());
         non_negative("pose_sigma_xy_m", c.pose_sigma_xy_m)?;
         non_negative("pose_sigma_yaw_deg", c.pose_sigma_yaw_deg)?;
         non_negative("frontend_ms", c.frontend_ms)?;
         non_negative("select_wait_ms", c.select_wait_ms)?;
         non_negative("fusion_deadline_ms", c.fusion_deadline_ms)?;
         non_negative("max_age_ms", c.max_age_ms)?;
-        if c.select_wait_ms >= c.fusion_deadline_ms && c.policy != "none" {
+        if c.select_wait_ms >= c.fusion_deadline_ms && c.cooperates() {
             return Err(SectionError::new(
                 "perception.select_wait_ms",
                 format!(
@@ -120,48 +107,10 @@ impl PerceptionConfig {
     }
 
     pub fn pose_noise(&self) -> PoseNoise {
-        PoseNoise {
-            mode: self.pose,
-            sigma_xy_m: self.pose_sigma_xy_m,
-            sigma_yaw_deg: self.pose_sigma_yaw_deg,
-        }
+        PoseNoise { sigma_xy_m: self.pose_sigma_xy_m, sigma_yaw_deg: self.pose_sigma_yaw_deg }
     }
 
     pub fn cooperates(&self) -> bool {
-        self.policy != "none"
+        self.policy != PolicyKind::None
     }
-}
-
-/// Which pose a vehicle uses for itself.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum PoseMode {
-    Perfect,
-    Noisy,
-    ConstantOffset,
-}
-
-/// Noise of the believed pose.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PoseNoise {
-    pub mode: PoseMode,
-    /// Standard deviation on x and on y [m].
-    pub sigma_xy_m: f64,
-    /// Standard deviation on yaw [deg].
-    pub sigma_yaw_deg: f64,
-}
-
-/// The budget the policy runs with (for the results table).
-pub fn default_budget(name: &str) -> Option<f64> {
-    Some(match name {
-        "early" => EarlyParams::default().budget,
-        "late" => LateParams::default().budget,
-        "full" => FullParams::default().budget,
-        "when2com" => When2comParams::default().budget,
-        "who2com" => Who2comParams::default().budget,
-        "where2comm" => Where2commParams::default().budget,
-        "ce" => CeParams::default().budget,
-        "pr-selected" => PrSelectedParams::default().budget,
-        _ => return None,
-    })
 }

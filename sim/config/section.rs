@@ -31,6 +31,7 @@ pub fn from_section<T: DeserializeOwned>(
     toml::Value::Table(table.clone()).try_into().map_err(|e: toml::de::Error| {
         let msg = e.message().to_string();
         let key = unknown_field_name(&msg)
+            .or_else(|| unknown_variant_key(table, &msg))
             .map(|f| format!("{section}.{f}"))
             .unwrap_or_else(|| section.to_string());
         SectionError::new(key, msg)
@@ -41,6 +42,14 @@ pub fn from_section<T: DeserializeOwned>(
 fn unknown_field_name(msg: &str) -> Option<String> {
     let rest = msg.strip_prefix("unknown field `")?;
     rest.split('`').next().map(str::to_string)
+}
+
+/// The key whose string value serde's "unknown variant `x`" message names (a registry name
+/// that is not known), searched among the section's own keys.
+fn unknown_variant_key(table: &toml::Table, msg: &str) -> Option<String> {
+    let rest = msg.strip_prefix("unknown variant `")?;
+    let name = rest.split('`').next()?;
+    table.iter().find(|(_, v)| v.as_str() == Some(name)).map(|(k, _)| k.clone())
 }
 
 #[cfg(test)]

@@ -49,6 +49,17 @@ impl MessageKind {
         Self::ALL.iter().copied().find(|k| *k as u8 == v)
     }
 
+    /// The EDCA access category the radio queues this kind in: beacons as video (periodic
+    /// status), bulk data (clouds, feature maps) as best effort, short control messages as voice.
+    pub fn access_category(self) -> slammot_channel::AccessCategory {
+        use slammot_channel::AccessCategory;
+        match self {
+            MessageKind::Beacon => AccessCategory::Video,
+            MessageKind::RawCloud | MessageKind::Features => AccessCategory::BestEffort,
+            _ => AccessCategory::Voice,
+        }
+    }
+
     /// Name used in CSV columns and logs.
     pub fn name(self) -> &'static str {
         match self {

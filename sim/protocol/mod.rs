@@ -13,6 +13,9 @@
 //!  24+n    4     CRC-32 (IEEE) over bytes 0 .. 24+n
 //! ```
 //!
+//! Message kinds are declared once, in [`MessageKind`], with their name and radio access
+//! category; the perception payloads (common prefix and bodies) are in [`perception`].
+//!
 //! The size a message occupies on the channel is the length of this encoding, never a guess.
 //! Decoding checks magic, version, lengths and the checksum, so a corrupted delivery is
 //! rejected with a reason instead of being fused.
@@ -20,6 +23,7 @@
 mod beacon;
 mod crc32;
 mod envelope;
+pub mod perception;
 
 pub use beacon::{Beacon, BEACON_PATH_POINTS};
 pub use crc32::crc32;

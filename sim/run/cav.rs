@@ -1,4 +1,6 @@
-//! Per-CAV state kept by the run: its random streams, message counters and history.
+//! Per-CAV state kept by the run: the random streams of its GNSS and odometry, its message
+//! counter, the history its beacons carry, and its raw-sharing workload (its LiDAR stream is in
+//! the sweep memo of [`crate::local`]).
 
 use crate::kernel::{RngStreams, StreamRng};
 use std::collections::VecDeque;
@@ -9,7 +11,6 @@ pub struct CavState {
     /// World vehicle id.
     pub vehicle: usize,
     pub name: String,
-    pub lidar_rng: StreamRng,
     pub gnss_rng: StreamRng,
     pub odom_rng: StreamRng,
     /// Next message sequence number.
@@ -18,10 +19,8 @@ pub struct CavState {
     pub path_history: VecDeque<[f64; 2]>,
     /// Encoded raw sweep waiting for its processing time to elapse.
     pub pending_raw: Option<(u64, Arc<Vec<u8>>)>,
-    /// Sweep waiting for the front end: stamp, true pose at the stamp, cloud.
     /// KITTI scans written so far.
     pub scans_written: u32,
-    pub pending_cloud: Option<(u64, slammot_algos::Pose2, Arc<slammot_algos::PointCloud>)>,
 }
 
 impl CavState {
@@ -30,13 +29,11 @@ impl CavState {
         Self {
             vehicle,
             name,
-            lidar_rng: streams.stream(e, "lidar"),
             gnss_rng: streams.stream(e, "gnss"),
             odom_rng: streams.stream(e, "odometry"),
             seq: 0,
             path_history: VecDeque::new(),
             pending_raw: None,
-            pending_cloud: None,
             scans_written: 0,
         }
     }

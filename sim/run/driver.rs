@@ -1,28 +1,34 @@
 //! The run loop: co-simulates the kernel queue and the channel medium.
 
-use super::accounts::{Outputs, SensorLog};
 use super::cav::CavState;
+use super::evaluation::Evaluation;
 use super::events::Event;
 use super::outcomes::Outcomes;
 use super::radio::RadioGeometry;
+use super::tallies::{SensorLog, Tallies};
 use crate::config::SectionError;
 use crate::kernel::{
     stream_seed, Context, EventLog, EventQueue, EventRecord, Handler, RngStreams, SimDuration,
     SimTime,
 };
+use crate::local::{LocalError, LocalProducts};
 use crate::record::Recorder;
 use crate::scenario::Scenario;
 use crate::sensors::{Gnss, Lidar, Odometry, StaticIndex};
-use crate::stack::{Evaluation, PerceptionStack, PoseBelief};
 use crate::sweep::Metrics;
+use crate::vehicle::{build_stacks, CavSpec, VehicleStack};
 use crate::world::World;
 use rand::Rng;
 use slammot_channel::{ChannelEvent, Medium};
 use std::path::PathBuf;
+use std::sync::Arc;
 use thiserror::Error;
 
+/// Called as a run goes with (simulated ms done, simulated ms in all); a CLI draws a bar with it.
+pub type ProgressFn = Arc<dyn Fn(u64, u64) + Send + Sync>;
+
 /// How to run.
-#[derive(Debug, Clone, Default)]
+#[derive(Clone, Default)]
 pub struct RunOptions {
     /// Overrides the scenario's seed.
     pub seed: Option<u64>,
@@ -32,8 +38,20 @@ pub struct RunOptions {
     pub record: Option<PathBuf>,
     /// Keep every event record (for naming the first difference between two runs).
     pub keep_event_records: bool,
-    /// Show a progress bar on stderr.
-    pub progress: bool,
+    /// Told of the simulated time done (nothing is drawn by the library itself).
+    pub progress: Option<ProgressFn>,
+}
+
+impl std::fmt::Debug for RunOptions {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RunOptions")
+            .field("seed", &self.seed)
+            .field("out_dir", &self.out_dir)
+            .field("record", &self.record)
+            .field("keep_event_records", &self.keep_event_records)
+            .field("progress", &self.progress.is_some())
+            .finish()
+    }
 }
 
 /// What a run produced.
@@ -59,20 +77,42 @@ pub enum RunError {
     Io { path: PathBuf, err: std::io::Error },
     #[error("recording: {0}")]
     Record(String),
+    #[error("local products were built for seed {built}, the run has seed {run}")]
+    LocalSeed { built: u64, run: u64 },
+}
+
+impl From<LocalError> for RunError {
+    fn from(e: LocalError) -> Self {
+        match e {
+            LocalError::World(e) => RunError::World(e.to_string()),
+            LocalError::Sensors(e) => RunError::Sensors(e.to_string()),
+        }
+    }
 }
 
 pub(super) fn rec_err(e: impl std::fmt::Display) -> RunError {
     RunError::Record(e.to_string())
 }
 
-/// Runs a scenario to its end.
+/// Runs a scenario to its end, computing its local products as it goes (nothing retained).
 pub fn run(scn: &Scenario, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     let seed = opts.seed.unwrap_or(scn.scenario.seed);
-    let world = World::new(scn, seed).map_err(|e| RunError::World(e.to_string()))?;
-    let index =
-        StaticIndex::new(world.static_scene()).map_err(|e| RunError::Sensors(e.to_string()))?;
-    let mut sim = Sim::new(scn, &world, &index, seed, opts)?;
-    sim.run_loop(&RngStreams::new(seed), opts.progress)?;
+    run_with(scn, opts, &LocalProducts::new(scn, seed, false)?)
+}
+
+/// Runs a scenario with local products shared with other runs of the same local key (see
+/// [`crate::local`]); the outputs are byte-identical to [`run`]'s.
+pub fn run_with(
+    scn: &Scenario,
+    opts: &RunOptions,
+    local: &LocalProducts,
+) -> Result<RunOutcome, RunError> {
+    let seed = opts.seed.unwrap_or(scn.scenario.seed);
+    if local.seed != seed {
+        return Err(RunError::LocalSeed { built: local.seed, run: seed });
+    }
+    let mut sim = Sim::new(scn, local, seed, opts)?;
+    sim.run_loop(&RngStreams::new(seed), opts.progress.as_ref())?;
     let metrics = sim.metrics();
     if let Some(dir) = &opts.out_dir {
         sim.write_outputs(dir, seed, &metrics)?;
@@ -93,6 +133,7 @@ pub(super) struct Sim<'a> {
     pub scn: &'a Scenario,
     pub world: &'a World,
     pub index: &'a StaticIndex,
+    pub local: &'a LocalProducts,
     pub medium: Medium,
     pub log: EventLog,
     pub vehicle_of_node: Vec<usize>,
@@ -100,10 +141,10 @@ pub(super) struct Sim<'a> {
     pub lidar: Lidar,
     pub gnss: Gnss,
     pub odometry: Vec<Odometry>,
-    pub stack: PerceptionStack,
-    pub belief: PoseBelief,
+    /// One algorithm stack per CAV, in CAV order.
+    pub stacks: Vec<VehicleStack>,
     pub eval: Evaluation,
-    pub outputs: Outputs,
+    pub tallies: Tallies,
     pub outcomes: Outcomes,
     pub sensor_log: SensorLog,
     pub recorder: Option<Recorder<std::io::BufWriter<std::fs::File>>>,
@@ -119,11 +160,11 @@ pub(super) struct Sim<'a> {
 impl<'a> Sim<'a> {
     fn new(
         scn: &'a Scenario,
-        world: &'a World,
-        index: &'a StaticIndex,
+        local: &'a LocalProducts,
         seed: u64,
         opts: &RunOptions,
     ) -> Result<Self, RunError> {
+        let (world, index) = (&local.world, &local.index);
         let section_err = |err| RunError::Section { file: scn.file_name.clone(), err };
         let sensor_err = |e: crate::sensors::SensorError| RunError::Sensors(e.to_string());
         let streams = RngStreams::new(seed);
@@ -139,13 +180,19 @@ impl<'a> Sim<'a> {
             .map(|c| Odometry::new(scn.sensors.odometry.clone(), &mut c.odom_rng))
             .collect::<Result<Vec<_>, _>>()
             .map_err(sensor_err)?;
-        let names: Vec<String> = cavs.iter().map(|c| c.name.clone()).collect();
-        let sizes: Vec<[f64; 2]> = cav_ids
+        let specs: Vec<CavSpec> = cav_ids
             .iter()
-            .map(|&v| [world.vehicles()[v].length_m, world.vehicles()[v].width_m])
+            .map(|&v| {
+                let info = &world.vehicles()[v];
+                CavSpec {
+                    name: info.name.clone(),
+                    vehicle: v,
+                    size_m: [info.length_m, info.width_m],
+                }
+            })
             .collect();
-        let stack = crate::stack::build_stack(scn, &names, sizes).map_err(section_err)?;
-        let egos: Vec<u32> = (0..cavs.len() as u32).filter(|&i| stack.is_ego[i as usize]).collect();
+        let stacks = build_stacks(scn, &specs, &streams, local.front_ends.clone());
+        let egos: Vec<u32> = stacks.iter().filter(|s| s.is_ego()).map(|s| s.id).collect();
         let frame_ns = SimDuration::from_secs_f64(1.0 / scn.sensors.lidar.frame_rate_hz).0;
         let mut recorder = match &opts.record {
             Some(p) => {
@@ -165,17 +212,17 @@ impl<'a> Sim<'a> {
             scn,
             world,
             index,
+            local,
             medium,
             log: EventLog::new(opts.keep_event_records),
             vehicle_of_node: cav_ids.clone(),
             lidar: Lidar::new(scn.sensors.lidar.clone()).map_err(sensor_err)?,
             gnss: Gnss::new(scn.sensors.gnss.clone()).map_err(sensor_err)?,
             odometry,
-            belief: PoseBelief::new(scn.perception.pose_noise(), &streams, &cav_ids),
             eval: Evaluation::new(frame_ns, egos),
-            stack,
+            stacks,
             cavs,
-            outputs: Outputs::new(),
+            tallies: Tallies::default(),
             outcomes: Outcomes::default(),
             sensor_log: SensorLog::default(),
             recorder,
@@ -213,10 +260,15 @@ impl<'a> Sim<'a> {
     }
 
     /// Processes events until the end time; every kernel event goes to [`Handler::handle`].
-    fn run_loop(&mut self, streams: &RngStreams, progress: bool) -> Result<(), RunError> {
+    fn run_loop(
+        &mut self,
+        streams: &RngStreams,
+        progress: Option<&ProgressFn>,
+    ) -> Result<(), RunError> {
         let mut queue = EventQueue::new();
         self.schedule_initial(&mut queue, streams);
-        let bar = crate::cli::progress::bar(progress, self.end.0 / 1_000_000, "ms simulated");
+        let total_ms = self.end.0 / 1_000_000;
+        let mut told_ms = u64::MAX;
         loop {
             if let Some(err) = self.failure.take() {
                 return Err(err);
@@ -225,38 +277,42 @@ impl<'a> Sim<'a> {
             let tm = self.medium.next_wakeup_ns().map(SimTime).filter(|t| *t <= self.end);
             match (tk, tm) {
                 (None, None) => break,
-                (_, Some(m)) if tk.is_none_or(|k| m <= k) => self.advance_medium(m),
+                (_, Some(m)) if tk.is_none_or(|k| m <= k) => self.advance_medium(m, &mut queue),
                 _ => {
                     let Some(ev) = queue.pop() else { break };
-                    bar.set_position(ev.time.0 / 1_000_000);
+                    let done_ms = ev.time.0 / 1_000_000;
+                    if let Some(tell) = progress.filter(|_| done_ms / 100 != told_ms / 100) {
+                        told_ms = done_ms;
+                        tell(done_ms, total_ms);
+                    }
                     self.log.record(ev.time, ev.seq, ev.payload.to_string());
                     self.handle(&ev.payload, &mut Context::new(ev.time, &mut queue));
                 }
             }
         }
-        bar.finish_and_clear();
         self.failure.take().map_or(Ok(()), Err)
     }
 
-    fn advance_medium(&mut self, until: SimTime) {
+    fn advance_medium(&mut self, until: SimTime, queue: &mut EventQueue<Event>) {
         let geom = RadioGeometry::new(self.world, self.index, &self.vehicle_of_node);
         let events = self.medium.advance(until.0, &geom);
         for e in events {
-            self.on_channel_event(e);
+            self.on_channel_event(e, queue);
         }
     }
 
-    fn on_channel_event(&mut self, e: ChannelEvent) {
+    fn on_channel_event(&mut self, e: ChannelEvent, queue: &mut EventQueue<Event>) {
         match e {
             ChannelEvent::Delivered { msg, src, receiver, t_ns, latency_ns, payload, tag } => {
                 let what = match crate::protocol::decode(&payload) {
                     Ok(env) => {
                         self.outcomes.delivered(msg.0, tag, latency_ns, payload.len());
-                        let verdict = self.deliver(SimTime(t_ns), receiver as usize, &env);
+                        let mut ctx = Context::new(SimTime(t_ns), queue);
+                        let verdict = self.deliver(&mut ctx, receiver as usize, &env);
                         format!("ok {} {verdict}", env.kind.name())
                     }
                     Err(err) => {
-                        self.outputs.rejected(err.reason());
+                        self.tallies.rejected(err.reason());
                         self.outcomes.lost(msg.0, tag, 1);
                         format!("rejected {}", err.reason())
                     }
@@ -328,16 +384,9 @@ impl Handler<Event> for Sim<'_> {
                 self.on_raw_ready(now, cav, sweep_ns);
                 Ok(())
             }
-            Event::FrontEndReady { cav, sweep_ns } => {
-                self.on_front_end(ctx, now, cav, sweep_ns);
-                Ok(())
-            }
-            Event::SelectDeadline { cav, sweep_ns } => {
-                self.on_select(now, cav, sweep_ns);
-                Ok(())
-            }
-            Event::FuseDeadline { cav, sweep_ns } => {
-                self.on_fuse(now, cav, sweep_ns);
+            Event::Stack { cav, timer } => {
+                let out = self.stacks[cav].on_timer(now.0, timer);
+                self.carry_out(ctx, cav, out);
                 Ok(())
             }
         };

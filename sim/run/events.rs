@@ -1,5 +1,6 @@
 //! The events of one run.
 
+use crate::vehicle::Timer;
 use std::fmt;
 
 /// Something that happens at an instant of a run. Channel deliveries come from the medium's
@@ -14,15 +15,11 @@ pub enum Event {
     Odometry { cav: usize },
     /// CAV `cav` broadcasts a beacon.
     Beacon { cav: usize },
-    /// The stack of CAV `cav` finished processing the sweep started at `sweep_ns` and hands
-    /// the raw-sharing message to the radio.
+    /// The raw-sharing workload of CAV `cav` hands the sweep started at `sweep_ns` to the radio
+    /// (after `[messages] raw_processing_ms`).
     RawShareReady { cav: usize, sweep_ns: u64 },
-    /// The perception front end of CAV `cav` finished the sweep started at `sweep_ns`.
-    FrontEndReady { cav: usize, sweep_ns: u64 },
-    /// Ego `cav` selects among the handshake replies for its frame `sweep_ns`.
-    SelectDeadline { cav: usize, sweep_ns: u64 },
-    /// Ego `cav` fuses what arrived for its frame `sweep_ns` and evaluates it.
-    FuseDeadline { cav: usize, sweep_ns: u64 },
+    /// A timer the stack of CAV `cav` set for itself.
+    Stack { cav: usize, timer: Timer },
     /// Ground truth is sampled for the per-frame CSV and the recording.
     GroundTruth,
 }
@@ -37,13 +34,7 @@ impl fmt::Display for Event {
             Event::RawShareReady { cav, sweep_ns } => {
                 write!(f, "raw-share cav{cav} sweep={sweep_ns}")
             }
-            Event::FrontEndReady { cav, sweep_ns } => {
-                write!(f, "front-end cav{cav} sweep={sweep_ns}")
-            }
-            Event::SelectDeadline { cav, sweep_ns } => {
-                write!(f, "select cav{cav} sweep={sweep_ns}")
-            }
-            Event::FuseDeadline { cav, sweep_ns } => write!(f, "fuse cav{cav} sweep={sweep_ns}"),
+            Event::Stack { cav, timer } => timer.describe(*cav, f),
             Event::GroundTruth => write!(f, "ground-truth"),
         }
     }

@@ -48,7 +48,7 @@ impl Sim<'_> {
         std::fs::create_dir_all(&tum).map_err(|err| RunError::Io { path: tum.clone(), err })?;
         for (c, cav) in self.cavs.iter().enumerate() {
             let gt: Vec<StampedPose> = self
-                .outputs
+                .tallies
                 .ground_truth_times
                 .iter()
                 .filter_map(|&t| {

@@ -1,4 +1,5 @@
-//! Handlers of the sensor, beacon, raw-sharing and ground-truth events.
+//! Handlers of the world's periodic sources: every CAV's sensors (their data goes to its stack),
+//! the radio workloads of `[messages]` (beacons, raw sharing), and ground-truth sampling.
 
 use super::driver::{rec_err, RunError, Sim};
 use super::events::Event;
@@ -9,8 +10,9 @@ use crate::kernel::{Context, SimDuration, SimTime};
 pub type Ctx<'a> = Context<'a, Event>;
 use crate::protocol::{self, Beacon, MessageKind, BEACON_PATH_POINTS};
 use crate::sensors::KinematicTruth;
+use crate::vehicle::{SensorInput, SweepInput};
 use slammot_algos::{Pose2, Pose3};
-use slammot_channel::{AccessCategory, Destination};
+use slammot_channel::Destination;
 use std::sync::Arc;
 
 impl Sim<'_> {
@@ -27,11 +29,7 @@ impl Sim<'_> {
         let seq = self.cavs[cav].next_seq();
         let bytes = protocol::encode(kind, cav as u32, seq, stamp_ns, payload);
         let n = bytes.len();
-        let ac = match kind {
-            MessageKind::Beacon => AccessCategory::Video,
-            MessageKind::RawCloud | MessageKind::Features => AccessCategory::BestEffort,
-            _ => AccessCategory::Voice,
-        };
+        let ac = kind.access_category();
         let dst = to.map_or(Destination::Broadcast, |t| Destination::Unicast(t as u32));
         let expected = if to.is_some() { 1 } else { self.receivers_in_range(cav, now) };
         let id = self.medium.send(now.0, cav as u32, dst, Arc::new(bytes), ac, kind as u64);
@@ -83,7 +81,14 @@ impl Sim<'_> {
             sensor_z_m: self.index.ground_z_m() + lp.mount_height_m,
             fallback: start.pose,
         };
-        let sweep = self.lidar.sweep(self.index, &sweep_ctx, now, &mut self.cavs[cav].lidar_rng);
+        let (lidar, index) = (&self.lidar, self.index);
+        let sweep = self
+            .local
+            .sweeps
+            .get(cav, now.0, |rng| lidar.sweep(index, &sweep_ctx, now, rng))
+            .ok_or_else(|| {
+                RunError::Sensors(format!("sweep of CAV {cav} at {} ns out of order", now.0))
+            })?;
         self.sensor_log.lidar(now, cav, &sweep);
         self.export_scan(cav, &sweep.cloud)?;
         if let Some(r) = self.recorder.as_mut() {
@@ -95,19 +100,21 @@ impl Sim<'_> {
             r.point_cloud(now.0, name, &sweep.cloud).map_err(rec_err)?;
         }
         let sweep_end = now + self.lidar.sweep_duration();
-        let cloud = Arc::new(sweep.cloud);
         if self.scn.messages.raw_sharing {
             let ready =
                 sweep_end + SimDuration::from_secs_f64(self.scn.messages.raw_processing_ms * 1e-3);
             self.cavs[cav].pending_raw =
-                Some((now.0, Arc::new(slammot_algos::codec::encode_points(&cloud, 1))));
+                Some((now.0, Arc::new(slammot_algos::codec::encode_points(&sweep.cloud, 1))));
             ctx.schedule_at(ready, Event::RawShareReady { cav, sweep_ns: now.0 });
         }
-        if self.stack.is_ego[cav] || self.stack.cfg.cooperates() {
-            let ready = sweep_end + SimDuration::from_secs_f64(self.stack.cfg.frontend_ms * 1e-3);
-            self.cavs[cav].pending_cloud = Some((now.0, start.pose, cloud));
-            ctx.schedule_at(ready, Event::FrontEndReady { cav, sweep_ns: now.0 });
-        }
+        let input = SweepInput {
+            stamp_ns: now.0,
+            end_ns: sweep_end.0,
+            cloud: sweep.cloud.clone(),
+            reference_pose: start.pose,
+        };
+        let out = self.stacks[cav].on_sensor(SensorInput::Lidar(input));
+        self.carry_out(ctx, cav, out);
         Ok(())
     }
 
@@ -129,6 +136,8 @@ impl Sim<'_> {
         let fixes = &mut self.sensor_log.gnss_fixes;
         fixes.resize(fixes.len().max(cav + 1), Vec::new());
         fixes[cav].push(super::exports::gnss_pose(now.0, fix.x_m, fix.y_m));
+        let out = self.stacks[cav].on_sensor(SensorInput::Gnss(fix));
+        self.carry_out(ctx, cav, out);
     }
 
     pub fn on_odometry(&mut self, ctx: &mut Ctx<'_>, now: SimTime, cav: usize) {
@@ -139,6 +148,8 @@ impl Sim<'_> {
             KinematicTruth { pose: s.pose, speed_mps: s.speed_mps, yaw_rate_rps: s.yaw_rate_rps };
         let sample = self.odometry[cav].sample(now, &truth, &mut self.cavs[cav].odom_rng);
         self.sensor_log.odometry(cav, &truth, &sample);
+        let out = self.stacks[cav].on_sensor(SensorInput::Odometry(sample));
+        self.carry_out(ctx, cav, out);
     }
 
     pub fn on_ground_truth(&mut self, ctx: &mut Ctx<'_>, now: SimTime) -> Result<(), RunError> {
@@ -146,9 +157,9 @@ impl Sim<'_> {
             now + Self::period(self.scn.sensors.lidar.frame_rate_hz),
             Event::GroundTruth,
         );
-        self.outputs.ground_truth_times.push(now);
+        self.tallies.ground_truth_times.push(now);
         if let Some(r) = self.recorder.as_mut() {
-            super::accounts::record_vehicles(r, self.world, now).map_err(rec_err)?;
+            super::tallies::record_vehicles(r, self.world, now).map_err(rec_err)?;
         }
         Ok(())
     }

@@ -5,9 +5,11 @@
 //!  Scenario --> World (precomputed traffic) --> StaticIndex (ray casting, radio obstruction)
 //!     |                                              |
 //!     |   kernel queue (time, seq)          Medium (own queue, co-simulated)
-//!     |     LidarSweep / Gnss / Odometry      send(bytes) --> frames --> Delivered / Dropped
-//!     |     Beacon / RawShareReady      ---->     ^                          |
-//!     |     GroundTruth                           +------- RadioGeometry <----+ (positions, LOS)
+//!     |     LidarSweep / Gnss / Odometry  --> VehicleStack of the CAV (sim/vehicle)
+//!     |     Stack timers                  <--   messages, timers, estimates (dispatch.rs)
+//!     |     Beacon / RawShareReady  -----> send(bytes) --> frames --> Delivered / Dropped
+//!     |     GroundTruth                           ^                          |
+//!     |                                           +------- RadioGeometry <----+ (positions, LOS)
 //!     v
 //!  outputs: config.toml (+hash, git rev), ground_truth.csv, sensors.csv, channel_*.csv,
 //!           metrics.csv, events digest; optional MCAP recording
@@ -17,19 +19,19 @@
 //! processed first; at equal instants the medium goes first, so a message delivered at `t`
 //! is visible to a stack event at `t`.
 
-mod accounts;
 mod cav;
+mod dispatch;
 mod driver;
+pub mod evaluation;
+mod events;
 mod exports;
 mod handlers;
 mod outcomes;
 mod outputs;
-mod perception_glue;
 mod plots;
 mod radio;
 mod sensing;
+mod tallies;
 
-mod events;
-
-pub use driver::{run, RunError, RunOptions, RunOutcome};
+pub use driver::{run, run_with, ProgressFn, RunError, RunOptions, RunOutcome};
 pub use events::Event;

@@ -37,7 +37,7 @@ impl Sim<'_> {
             m.insert(format!("{}_messages_received", kind.name()), o.delivered as i64);
             m.insert(format!("{}_bytes_received", kind.name()), o.bytes_received as i64);
         }
-        for (reason, n) in &self.outputs.rejected {
+        for (reason, n) in &self.tallies.rejected {
             m.insert(format!("rejected_{reason}"), *n as i64);
         }
         let sweeps = self.sensor_log.lidar_sweeps.max(1) as f64;
@@ -59,7 +59,7 @@ impl Sim<'_> {
             crate::provenance::resolved_config(self.scn, seed).as_bytes(),
         )?;
         let mut gt = Vec::new();
-        crate::world::write_ground_truth_csv(self.world, &self.outputs.ground_truth_times, &mut gt)
+        crate::world::write_ground_truth_csv(self.world, &self.tallies.ground_truth_times, &mut gt)
             .map_err(|err| RunError::Io { path: dir.join("ground_truth.csv"), err })?;
         write_file(dir, "ground_truth.csv", &gt)?;
         let mut lidar =

@@ -61,8 +61,10 @@ pub fn fuse_received(
     fusion.fuse(&maps)
 }
 
-/// The fusion modes by name, for configuration.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+/// The registry of fusion stages: the names a scenario uses (`attention`, `max`, `mean`) and
+/// `build()`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum FusionMode {
     #[default]
     Attention,
@@ -72,7 +74,7 @@ pub enum FusionMode {
 
 impl FusionMode {
     /// The stage of this mode with default parameters.
-    pub fn stage(&self) -> Box<dyn FeatureFusion> {
+    pub fn build(&self) -> Box<dyn FeatureFusion> {
         match self {
             FusionMode::Attention => Box::new(AttentionFusion::default()),
             FusionMode::Max => Box::new(MaxFusion),

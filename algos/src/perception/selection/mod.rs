@@ -34,6 +34,7 @@
 mod cells;
 mod handshake;
 mod policies;
+mod registry;
 
 pub use cells::{complementarity, match_score, top_cells};
 pub use handshake::{Ce, CeParams, When2com, When2comParams, Who2com, Who2comParams};
@@ -41,6 +42,7 @@ pub use policies::{
     Early, EarlyParams, Full, FullParams, Late, LateParams, NoCooperation, PrSelected,
     PrSelectedParams, Where2comm, Where2commParams,
 };
+pub use registry::PolicyKind;
 
 use crate::perception::grid::{BevGrid, BinaryMask, FeatureMap};
 
@@ -131,20 +133,4 @@ pub trait SelectionPolicy {
     fn select(&self, ego: &EgoView, candidates: &[Candidate]) -> Vec<AgentId>;
     /// Neighbour side, last round: what a selected neighbour sends.
     fn payload(&self, nb: &NeighbourView) -> Payload;
-}
-
-/// Every policy by name with default parameters (`pr-selected` with an empty list).
-pub fn policy_by_name(name: &str) -> Option<Box<dyn SelectionPolicy>> {
-    Some(match name {
-        "none" => Box::new(NoCooperation),
-        "early" => Box::new(Early::default()),
-        "late" => Box::new(Late::default()),
-        "full" => Box::new(Full::default()),
-        "when2com" => Box::new(When2com::default()),
-        "who2com" => Box::new(Who2com::default()),
-        "where2comm" => Box::new(Where2comm::default()),
-        "ce" => Box::new(Ce::default()),
-        "pr-selected" => Box::new(PrSelected::default()),
-        _ => return None,
-    })
 }

@@ -1,5 +1,6 @@
-//! What the perception stack keeps per CAV: its latest front-end output, the requests it
-//! answers as a neighbour, and the frames it evaluates as an ego.
+//! What the cooperative-perception stage of one CAV keeps: its latest frame (to answer
+//! requests as a neighbour), the requests it answers, and, as an ego, its frames waiting for
+//! their fusion deadline and the latest broadcast of each neighbour.
 
 use slammot_algos::perception::decoder::Detection;
 use slammot_algos::perception::selection::Reply;
@@ -10,12 +11,13 @@ use std::sync::Arc;
 
 /// The single-vehicle result of one sweep.
 #[derive(Debug, Clone)]
-pub struct AgentFrame {
+pub struct Frame {
     /// Start of the sweep [ns].
     pub stamp_ns: u64,
-    /// The pose the vehicle believes it had at `stamp_ns`.
+    /// End of the sweep [ns].
+    pub end_ns: u64,
+    /// The pose the vehicle believes it had at `stamp_ns` (from its pose source).
     pub believed: Pose2,
-    pub true_pose: Pose2,
     pub cloud: Arc<PointCloud>,
     pub front_end: Arc<FrontEnd>,
 }
@@ -31,6 +33,7 @@ pub enum Content {
 #[derive(Debug, Clone)]
 pub struct Received {
     pub sender_stamp_ns: u64,
+    /// The pose the ego believes the sender had (its claim, through the ego's pose source).
     pub sender_pose: Pose2,
     pub content: Content,
 }
@@ -38,17 +41,17 @@ pub struct Received {
 /// An ego frame waiting for its fusion deadline.
 #[derive(Debug, Clone)]
 pub struct EgoFrame {
-    pub frame: AgentFrame,
+    pub frame: Frame,
     /// First-round replies: sender and reply (masks already warped into the ego grid).
     pub replies: Vec<(u32, Reply)>,
     /// Data addressed to this frame, by sender.
     pub received: BTreeMap<u32, Received>,
 }
 
-/// Per-CAV state of the stack.
+/// Per-CAV state of the cooperative perception stage.
 #[derive(Debug, Default)]
-pub struct Agent {
-    pub latest: Option<AgentFrame>,
+pub struct PerceptionState {
+    pub latest: Option<Frame>,
     /// As a neighbour: the request map of (ego, ego stamp), already warped into our grid.
     pub requests: BTreeMap<(u32, u64), Vec<f32>>,
     /// As an ego: frames waiting to be fused, by stamp.
@@ -57,7 +60,7 @@ pub struct Agent {
     pub inbox: BTreeMap<u32, Received>,
 }
 
-impl Agent {
+impl PerceptionState {
     /// Forgets requests older than `before_ns` (answered or not).
     pub fn prune_requests(&mut self, before_ns: u64) {
         self.requests.retain(|(_, stamp), _| *stamp >= before_ns);

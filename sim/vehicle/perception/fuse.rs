@@ -1,22 +1,35 @@
-//! The ego's fusion of what it received: features warped and fused then decoded, boxes pooled
-//! then suppressed, raw clouds merged then detected; detections on its own footprint dropped.
+//! The ego's fusion at its deadline: features warped and fused then decoded, boxes pooled then
+//! suppressed, raw clouds merged then detected; detections on its own footprint dropped.
 
-use super::agent::{AgentFrame, Content, Received};
-use super::PerceptionStack;
+use super::state::{Content, Frame, Received};
+use super::CooperativePerception;
+use crate::vehicle::io::DetectionEstimate;
 use slammot_algos::perception::fusion::{
     fuse_boxes, fuse_received, merge_clouds, Received as FusionInput,
 };
 use slammot_algos::perception::{BevDetector, Detection};
-use slammot_algos::{OrientedBox, Pose2};
+use slammot_algos::{OrientedBox, PointCloud, Pose2};
 
-impl PerceptionStack {
-    /// Detections of ego `cav` for its frame `ego`, with the neighbours' data `inputs`.
-    pub(super) fn fuse(
-        &self,
-        cav: u32,
-        ego: &AgentFrame,
-        inputs: &[(u32, Received)],
-    ) -> Vec<Detection> {
+impl CooperativePerception {
+    /// As ego, at the fusion deadline of frame `stamp_ns`: fuse what arrived, decode.
+    pub fn fuse_frame(&mut self, stamp_ns: u64) -> Option<DetectionEstimate> {
+        let max_age_ns = (self.cfg.max_age_ms * 1e6) as u64;
+        let p = self.state.pending.remove(&stamp_ns)?;
+        self.state.pending.retain(|s, _| *s > stamp_ns);
+        let mut inputs: Vec<(u32, Received)> = p.received.into_iter().collect();
+        for (sender, r) in &self.state.inbox {
+            if r.sender_stamp_ns.abs_diff(stamp_ns) <= max_age_ns {
+                inputs.push((*sender, r.clone()));
+            }
+        }
+        inputs.sort_by_key(|(s, _)| *s);
+        let fused_from: Vec<u32> = inputs.iter().map(|(s, _)| *s).collect();
+        let detections = self.fuse(&p.frame, &inputs);
+        Some(DetectionEstimate { stamp_ns, detections, fused_from, cloud: p.frame.cloud })
+    }
+
+    /// Detections of the ego frame `ego` with the neighbours' data `inputs`.
+    fn fuse(&self, ego: &Frame, inputs: &[(u32, Received)]) -> Vec<Detection> {
         let rel = |r: &Received| ego.believed.between(&r.sender_pose);
         let feats: Vec<FusionInput> = inputs
             .iter()
@@ -32,7 +45,7 @@ impl PerceptionStack {
                 _ => None,
             })
             .collect();
-        let clouds: Vec<(&slammot_algos::PointCloud, Pose2, f64)> = inputs
+        let clouds: Vec<(&PointCloud, Pose2, f64)> = inputs
             .iter()
             .filter_map(|(_, r)| match &r.content {
                 Content::Cloud(c) => Some((c, rel(r), self.sensor_height_m)),
@@ -56,14 +69,9 @@ impl PerceptionStack {
         }
         // Neighbours see the ego vehicle itself; a vehicle knows its own footprint and drops
         // detections centred on it.
-        let [l, w] = self.ego_sizes_m.get(cav as usize).copied().unwrap_or([0.0, 0.0]);
+        let [l, w] = self.own_size_m;
         let own = OrientedBox::new(0.0, 0.0, 0.0, l + 1.0, w + 1.0);
         dets.retain(|d| !own.contains([d.bbox.x_m, d.bbox.y_m]));
         dets
     }
-}
-
-/// Boxes and scores of detections.
-pub fn scored(dets: &[Detection]) -> Vec<(OrientedBox, f64)> {
-    dets.iter().map(|d| (d.bbox, d.score)).collect()
 }

@@ -115,3 +115,8 @@ impl Evaluation {
         }
     }
 }
+
+/// Boxes and scores of detections.
+pub fn scored(dets: &[slammot_algos::perception::Detection]) -> Vec<(OrientedBox, f64)> {
+    dets.iter().map(|d| (d.bbox, d.score)).collect()
+}

@@ -1,28 +1,23 @@
-//! What a run accumulates while it goes: rejected deliveries, sensor statistics, and the
-//! per-frame recording of ground truth (message counts are in `outcomes`). Plain data, written
-//! out by `outputs`.
+//! What a run tallies while it goes: rejected deliveries, the ground-truth instants, and
+//! sensor statistics (message counts are in `outcomes`). Plain data, written out by `outputs`.
 
 use crate::kernel::SimTime;
+use crate::local::SweepProduct;
 use crate::record::Recorder;
-use crate::scene::PointLabel;
-use crate::sensors::{GnssFix, KinematicTruth, LidarSweep, OdometrySample};
+use crate::sensors::{GnssFix, KinematicTruth, OdometrySample};
 use crate::world::World;
 use slammot_algos::Pose2;
 use std::collections::BTreeMap;
 
 /// Deliveries the message decoder refused, and the ground-truth instants of the run.
 #[derive(Debug, Default)]
-pub struct Outputs {
+pub struct Tallies {
     /// reason -> deliveries rejected by the message decoder.
     pub rejected: BTreeMap<&'static str, u64>,
     pub ground_truth_times: Vec<SimTime>,
 }
 
-impl Outputs {
-    pub fn new() -> Self {
-        Self::default()
-    }
-
+impl Tallies {
     pub fn rejected(&mut self, reason: &'static str) {
         *self.rejected.entry(reason).or_default() += 1;
     }
@@ -52,7 +47,7 @@ impl SensorLog {
         }
     }
 
-    pub fn lidar(&mut self, t: SimTime, cav: usize, s: &LidarSweep) {
+    pub fn lidar(&mut self, t: SimTime, cav: usize, s: &SweepProduct) {
         let st = &s.stats;
         self.lidar_points += s.cloud.len() as u64;
         self.lidar_sweeps += 1;
@@ -62,9 +57,9 @@ impl SensorLog {
             st.rays_cast,
             s.cloud.len(),
             st.dropped,
-            s.labels.iter().filter(|l| matches!(l, PointLabel::Ground)).count(),
-            s.labels.iter().filter(|l| matches!(l, PointLabel::Static { .. })).count(),
-            s.labels.iter().filter(|l| matches!(l, PointLabel::Vehicle { .. })).count(),
+            s.ground_hits,
+            s.static_hits,
+            s.vehicle_hits,
         ));
     }
 

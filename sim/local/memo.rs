@@ -1,0 +1,146 @@
+//! The memos of local products: LiDAR sweeps per CAV in stamp order, front ends per (CAV,
+//! stamp). Both are safe to share between runs on several threads; what they return does not
+//! depend on which run asked first.
+
+use crate::kernel::{RngStreams, StreamRng};
+use crate::scene::PointLabel;
+use crate::sensors::{LidarSweep, SweepStats};
+use slammot_algos::perception::FrontEnd;
+use slammot_algos::PointCloud;
+use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// A LiDAR sweep as the run uses it: the cloud shared, the labels counted.
+#[derive(Debug, Clone)]
+pub struct SweepProduct {
+    pub cloud: Arc<PointCloud>,
+    pub stats: SweepStats,
+    /// Points labelled ground, static object and vehicle.
+    pub ground_hits: usize,
+    pub static_hits: usize,
+    pub vehicle_hits: usize,
+}
+
+impl SweepProduct {
+    pub fn new(s: LidarSweep) -> Self {
+        let count = |f: fn(&PointLabel) -> bool| s.labels.iter().filter(|l| f(l)).count();
+        let ground_hits = count(|l| matches!(l, PointLabel::Ground));
+        let static_hits = count(|l| matches!(l, PointLabel::Static { .. }));
+        let vehicle_hits = count(|l| matches!(l, PointLabel::Vehicle { .. }));
+        Self { cloud: Arc::new(s.cloud), stats: s.stats, ground_hits, static_hits, vehicle_hits }
+    }
+
+    fn bytes(&self) -> usize {
+        self.cloud.points.len() * std::mem::size_of::<slammot_algos::LidarPoint>()
+    }
+}
+
+/// One CAV's sweeps: its LiDAR stream and, when retained, every sweep produced so far.
+struct Producer {
+    rng: StreamRng,
+    sweeps: Vec<(u64, Arc<SweepProduct>)>,
+    last_stamp_ns: Option<u64>,
+}
+
+/// LiDAR sweeps of every CAV, produced in stamp order with the CAV's own stream.
+pub struct SweepMemo {
+    producers: Vec<Mutex<Producer>>,
+    retain: bool,
+}
+
+impl SweepMemo {
+    /// One producer per CAV in `vehicles` (world vehicle ids, in CAV order).
+    pub fn new(streams: &RngStreams, vehicles: &[usize], retain: bool) -> Self {
+        let producers = vehicles
+            .iter()
+            .map(|&v| {
+                Mutex::new(Producer {
+                    rng: streams.stream(v as u64, "lidar"),
+                    sweeps: Vec::new(),
+                    last_stamp_ns: None,
+                })
+            })
+            .collect();
+        Self { producers, retain }
+    }
+
+    /// The sweep of CAV `cav` starting at `stamp_ns`: the memoized one, or `produce` run with the
+    /// CAV's LiDAR stream. Every run asks for the same stamps in increasing order; `None` when
+    /// a stamp is asked out of that order (a caller's error) or `cav` is unknown.
+    pub fn get(
+        &self,
+        cav: usize,
+        stamp_ns: u64,
+        produce: impl FnOnce(&mut StreamRng) -> LidarSweep,
+    ) -> Option<Arc<SweepProduct>> {
+        let mut p = self.producers.get(cav)?.lock().unwrap_or_else(|e| e.into_inner());
+        if let Ok(i) = p.sweeps.binary_search_by_key(&stamp_ns, |(s, _)| *s) {
+            return Some(p.sweeps[i].1.clone());
+        }
+        if p.last_stamp_ns.is_some_and(|last| stamp_ns <= last) {
+            return None;
+        }
+        let product = Arc::new(SweepProduct::new(produce(&mut p.rng)));
+        p.last_stamp_ns = Some(stamp_ns);
+        if self.retain {
+            p.sweeps.push((stamp_ns, product.clone()));
+        }
+        Some(product)
+    }
+
+    pub fn retained_bytes(&self) -> usize {
+        self.producers
+            .iter()
+            .map(|p| {
+                let p = p.lock().unwrap_or_else(|e| e.into_inner());
+                p.sweeps.iter().map(|(_, s)| s.bytes()).sum::<usize>()
+            })
+            .sum()
+    }
+}
+
+type Cell = Arc<OnceLock<Arc<FrontEnd>>>;
+
+/// Front ends per (CAV, sweep stamp).
+#[derive(Default)]
+pub struct FrontEndMemo {
+    cells: Mutex<BTreeMap<(u32, u64), Cell>>,
+    retain: bool,
+}
+
+impl FrontEndMemo {
+    pub fn new(retain: bool) -> Self {
+        Self { cells: Mutex::new(BTreeMap::new()), retain }
+    }
+
+    /// The front end of CAV `cav`'s sweep `stamp_ns`: memoized, or `compute()` (once, even
+    /// when several runs ask at the same time).
+    pub fn get(
+        &self,
+        cav: u32,
+        stamp_ns: u64,
+        compute: impl FnOnce() -> FrontEnd,
+    ) -> Arc<FrontEnd> {
+        if !self.retain {
+            return Arc::new(compute());
+        }
+        let cell: Cell = {
+            let mut cells = self.cells.lock().unwrap_or_else(|e| e.into_inner());
+            cells.entry((cav, stamp_ns)).or_default().clone()
+        };
+        cell.get_or_init(|| Arc::new(compute())).clone()
+    }
+
+    pub fn retained_bytes(&self) -> usize {
+        let cells = self.cells.lock().unwrap_or_else(|e| e.into_inner());
+        cells.values().filter_map(|c| c.get()).map(|f| front_end_bytes(f)).sum()
+    }
+}
+
+fn front_end_bytes(f: &FrontEnd) -> usize {
+    f.features.data.len() * 4
+        + f.features.present.len()
+        + f.confidence.len() * 4
+        + f.request.len() * 4
+        + f.dynamic.cells.len()
+}

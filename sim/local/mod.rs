@@ -1,0 +1,64 @@
+//! Local products: what a CAV computes from its own sensors alone (its LiDAR sweeps and the
+//! single-vehicle front end of each), and the world they are computed in. They are a pure
+//! function of the scenario without its policy, budget and channel keys, the seed and the CAV
+//! ([`LocalKey`]), so the runs of a sweep that share a key share them.
+//!
+//! ```text
+//!  scenario (minus [perception] [channel] [messages] [output] [sweep]) + seed --> LocalKey
+//!                                                                                   |
+//!  LocalProducts { world, index, sweeps: per CAV, in stamp order; front ends: per (CAV, stamp) }
+//!      ^ shared (Arc) by every run of the key              computed once, on first demand
+//! ```
+//!
+//! Memoized products are byte-identical to fresh ones: sweeps of a CAV are produced in stamp
+//! order with that CAV's own LiDAR stream whichever run asks first, and front ends are pure
+//! functions of their sweep. With `retain = false` (a single run, `sweep --no-reuse`) nothing is
+//! kept: each product is computed when asked and handed over.
+
+mod key;
+mod memo;
+
+pub use key::{local_key, LOCAL_KEY_HEX, NON_LOCAL_SECTIONS};
+pub use memo::{FrontEndMemo, SweepMemo, SweepProduct};
+
+use crate::kernel::RngStreams;
+use crate::scenario::Scenario;
+use crate::sensors::{SensorError, StaticIndex};
+use crate::world::{World, WorldError};
+use std::sync::Arc;
+
+/// The local products of one key, shared by the runs that have it.
+pub struct LocalProducts {
+    /// The run seed they were computed for.
+    pub seed: u64,
+    pub world: World,
+    pub index: StaticIndex,
+    pub sweeps: SweepMemo,
+    pub front_ends: Arc<FrontEndMemo>,
+}
+
+/// Why local products could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum LocalError {
+    #[error("world: {0}")]
+    World(#[from] WorldError),
+    #[error("sensors: {0}")]
+    Sensors(#[from] SensorError),
+}
+
+impl LocalProducts {
+    /// World, static index and empty memos of `scn` at `seed`; `retain` keeps every product
+    /// for the other runs of the key.
+    pub fn new(scn: &Scenario, seed: u64, retain: bool) -> Result<Self, LocalError> {
+        let world = World::new(scn, seed)?;
+        let index = StaticIndex::new(world.static_scene())?;
+        let streams = RngStreams::new(seed);
+        let sweeps = SweepMemo::new(&streams, &world.cav_ids(), retain);
+        Ok(Self { seed, world, index, sweeps, front_ends: Arc::new(FrontEndMemo::new(retain)) })
+    }
+
+    /// Bytes held by the memoized products (clouds and front ends).
+    pub fn retained_bytes(&self) -> usize {
+        self.sweeps.retained_bytes() + self.front_ends.retained_bytes()
+    }
+}

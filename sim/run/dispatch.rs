@@ -1,0 +1,108 @@
+//! Carries out what a vehicle stack returns: its messages go to the radio, its timers into the
+//! kernel queue, its estimates to the evaluation (with ground truth, which only the run has) and
+//! the output sinks. Deliveries go to the receiver's stack.
+
+use super::driver::Sim;
+use super::evaluation::scored;
+use super::events::Event;
+use super::handlers::Ctx;
+use crate::kernel::SimTime;
+use crate::protocol::Envelope;
+use crate::vehicle::{DetectionEstimate, Estimate, StackOutput};
+use slammot_algos::OrientedBox;
+
+/// Ground-truth ids of parked cars start here (moving vehicles use their index).
+pub const PARKED_ID_BASE: u32 = 1_000_000;
+
+impl Sim<'_> {
+    /// Sends the messages of `out` from CAV `cav`, schedules its timers (in their order), and
+    /// evaluates its estimates.
+    pub fn carry_out(&mut self, ctx: &mut Ctx<'_>, cav: usize, out: StackOutput) {
+        let now = ctx.now();
+        for o in out.messages {
+            let n = self.send(now, cav, o.to.map(|t| t as usize), o.kind, o.stamp_ns, &o.payload);
+            let from = cav as u32;
+            let to: Vec<u32> = match o.to {
+                Some(t) => vec![t],
+                None => (0..self.cavs.len() as u32).filter(|&c| c != from).collect(),
+            };
+            self.eval.sent(now.0, from, &to, n, o.cells);
+        }
+        for (at_ns, timer) in out.timers {
+            ctx.schedule_at(SimTime(at_ns), Event::Stack { cav, timer });
+        }
+        for e in out.estimates {
+            match e {
+                Estimate::Detections(d) => self.evaluate_detections(cav, d),
+            }
+        }
+    }
+
+    /// A decoded delivery at `receiver`; returns a short verdict for the event log.
+    pub fn deliver(&mut self, ctx: &mut Ctx<'_>, receiver: usize, env: &Envelope) -> String {
+        match self.stacks[receiver].on_message(env) {
+            Ok(out) => {
+                self.carry_out(ctx, receiver, out);
+                String::new()
+            }
+            Err(e) => {
+                self.tallies.rejected("undecodable");
+                format!("undecodable: {e}")
+            }
+        }
+    }
+
+    /// The ground truth ego `cav` is judged against at `t`: every other vehicle and parked car
+    /// inside its detection area, in world coordinates.
+    fn ground_truth_boxes(
+        &self,
+        cav: usize,
+        t: SimTime,
+        ego_pose: slammot_algos::Pose2,
+    ) -> Vec<(u32, OrientedBox)> {
+        let ego_vehicle = self.cavs[cav].vehicle;
+        let grid = self.stacks[cav].detection_area();
+        let parked = self.scn.world.parked_cars.iter().enumerate().map(|(i, p)| {
+            let b = OrientedBox::new(
+                p.position[0],
+                p.position[1],
+                p.heading_deg.to_radians(),
+                p.length_m,
+                p.width_m,
+            );
+            (PARKED_ID_BASE + i as u32, b)
+        });
+        (0..self.world.vehicles().len())
+            .filter(|&v| v != ego_vehicle)
+            .filter_map(|v| self.world.box_at(v, t).map(|b| (v as u32, b)))
+            .chain(parked)
+            .filter(|(_, b)| {
+                let p = ego_pose.inverse_transform_point([b.x_m, b.y_m]);
+                grid.cell_of(p[0], p[1]).is_some()
+            })
+            .collect()
+    }
+
+    /// Judges the detections of ego `cav`'s frame against ground truth and hands them to the
+    /// recording and the snapshot.
+    fn evaluate_detections(&mut self, cav: usize, est: DetectionEstimate) {
+        let t = SimTime(est.stamp_ns);
+        let Some(pose) = self.world.state(self.cavs[cav].vehicle, t).map(|s| s.pose) else {
+            return;
+        };
+        let gt = self.ground_truth_boxes(cav, t, pose);
+        let dets = scored(&est.detections);
+        if let Some(r) = self.recorder.as_mut() {
+            let world: Vec<(OrientedBox, f64)> =
+                dets.iter().map(|(b, s)| (b.transformed(&pose), *s)).collect();
+            let topic = format!("/cav/{}/detections", self.cavs[cav].name);
+            if let Err(e) = r.detections(est.stamp_ns, &topic, &world) {
+                self.log.record(t, u64::MAX, format!("recording failed: {e}"));
+            }
+        }
+        self.eval.frame(cav as u32, est.stamp_ns, pose, &dets, gt, est.fused_from);
+        if self.stacks.iter().position(|s| s.is_ego()) == Some(cav) {
+            self.maybe_snapshot(cav, t, &est.cloud, &dets);
+        }
+    }
+}

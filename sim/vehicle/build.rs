@@ -1,0 +1,73 @@
+//! Builds the stack of every CAV from a scenario: its policy with its budget, the detector on
+//! the simulator's grid, the fusion, its pose source with its own random stream, and whether
+//! it evaluates as ego.
+
+use super::local::LocalStages;
+use super::perception::{state::PerceptionState, CooperativePerception};
+use super::VehicleStack;
+use crate::kernel::RngStreams;
+use crate::local::FrontEndMemo;
+use crate::scenario::Scenario;
+use slammot_algos::perception::{BevGrid, ClassicalBevDetector, DetectorParams};
+use std::sync::Arc;
+
+/// A CAV as the stacks are built for it.
+#[derive(Debug, Clone)]
+pub struct CavSpec {
+    pub name: String,
+    /// World vehicle id (entity of its random streams).
+    pub vehicle: usize,
+    /// Length and width [m].
+    pub size_m: [f64; 2],
+}
+
+/// The detector every CAV runs (the simulator's OPV2V-sized grid at the LiDAR's height).
+pub fn detector(scn: &Scenario) -> ClassicalBevDetector {
+    let mut params = DetectorParams::default();
+    params.pillars.grid = BevGrid::square_51_2m();
+    params.pillars.sensor_height_m = scn.sensors.lidar.mount_height_m;
+    ClassicalBevDetector { params }
+}
+
+/// One stack per CAV of `cavs` (in CAV order), sharing the front-end memo `memo`. The CAV names
+/// in `[perception]` were checked against the world when the scenario was loaded; unknown ones
+/// select nobody.
+pub fn build_stacks(
+    scn: &Scenario,
+    cavs: &[CavSpec],
+    streams: &RngStreams,
+    memo: Arc<FrontEndMemo>,
+) -> Vec<VehicleStack> {
+    let cfg = &scn.perception;
+    let id_of = |n: &String| cavs.iter().position(|c| &c.name == n).map(|i| i as u32);
+    let pr: Vec<u32> = cfg.pr_selected.iter().filter_map(id_of).collect();
+    let all = cfg.egos.iter().any(|e| e == "all");
+    let detector = Arc::new(detector(scn));
+    cavs.iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let id = i as u32;
+            let pose_rng = streams.stream(c.vehicle as u64, "pose-noise");
+            VehicleStack {
+                id,
+                local: LocalStages { cav: id, detector: detector.clone(), memo: memo.clone() },
+                pose: cfg.pose.build(cfg.pose_noise(), pose_rng),
+                perception: CooperativePerception {
+                    id,
+                    is_ego: all || cfg.egos.contains(&c.name),
+                    cfg: cfg.clone(),
+                    policy: cfg.policy.build(cfg.budget, pr.clone()),
+                    detector: detector.clone(),
+                    fusion: cfg.fusion.build(),
+                    sensor_height_m: scn.sensors.lidar.mount_height_m,
+                    pr_targets: pr.iter().copied().filter(|&v| v != id).collect(),
+                    own_size_m: c.size_m,
+                    state: PerceptionState::default(),
+                },
+                pending_sweep: None,
+                latest_gnss: None,
+                latest_odometry: None,
+            }
+        })
+        .collect()
+}

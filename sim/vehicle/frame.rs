@@ -1,0 +1,104 @@
+//! The recipe of a frame: every stage call of a CAV in order, as KISS-ICP's pipeline reads.
+//!
+//! ```text
+//!  on_sensor(Lidar)  keep the sweep; front-end timer at sweep end + frontend_ms
+//!  on_timer(FrontEnd) 1. local:   BEV front end F, C, D, N and single-vehicle boxes
+//!                     2. pose:    the pose believed at the sweep start
+//!                     3. coop:    open the policy's exchange (messages)
+//!                     4. ego:     select timer (handshake) and fuse timer
+//!  on_message         coop: answer requests, store replies and data
+//!  on_timer(Select)   coop: choose among the replies (messages)
+//!  on_timer(Fuse)     coop: fuse and decode -> detections estimate
+//! ```
+
+use super::io::{Estimate, SensorInput, StackOutput, Timer};
+use super::perception::state::Frame;
+use super::perception::Exchange;
+use super::VehicleStack;
+use crate::protocol::{Envelope, MessageKind};
+
+fn ms_to_ns(ms: f64) -> u64 {
+    crate::kernel::SimDuration::from_secs_f64(ms * 1e-3).0
+}
+
+impl VehicleStack {
+    /// Sensor data of this CAV.
+    pub fn on_sensor(&mut self, input: SensorInput) -> StackOutput {
+        let mut out = StackOutput::default();
+        match input {
+            SensorInput::Lidar(sweep) => {
+                if self.perception.needs_front_end() {
+                    let ready = sweep.end_ns + ms_to_ns(self.perception.cfg.frontend_ms);
+                    out.timer(ready, Timer::FrontEnd { stamp_ns: sweep.stamp_ns });
+                    self.pending_sweep = Some(sweep);
+                }
+            }
+            SensorInput::Gnss(fix) => self.latest_gnss = Some(fix),
+            SensorInput::Odometry(sample) => self.latest_odometry = Some(sample),
+        }
+        out
+    }
+
+    /// One of this stack's own timers, due at `now_ns`.
+    pub fn on_timer(&mut self, now_ns: u64, timer: Timer) -> StackOutput {
+        match timer {
+            Timer::FrontEnd { stamp_ns } => self.frame(now_ns, stamp_ns),
+            Timer::Select { stamp_ns } => {
+                StackOutput { messages: self.perception.select(stamp_ns), ..StackOutput::default() }
+            }
+            Timer::Fuse { stamp_ns } => StackOutput {
+                estimates: self
+                    .perception
+                    .fuse_frame(stamp_ns)
+                    .map(Estimate::Detections)
+                    .into_iter()
+                    .collect(),
+                ..StackOutput::default()
+            },
+        }
+    }
+
+    /// The frame of the sweep `stamp_ns`, once its front end is done.
+    fn frame(&mut self, now_ns: u64, stamp_ns: u64) -> StackOutput {
+        let mut out = StackOutput::default();
+        let Some(sweep) = self.pending_sweep.take_if(|s| s.stamp_ns == stamp_ns) else {
+            return out;
+        };
+        // 1. Local: the single-vehicle BEV front end of the sweep.
+        let front_end = self.local.front_end(stamp_ns, &sweep.cloud);
+        // 2. Pose: what this CAV believes its pose was at the sweep start.
+        let believed = self.pose.frame_pose(stamp_ns, sweep.reference_pose);
+        let frame =
+            Frame { stamp_ns, end_ns: sweep.end_ns, believed, cloud: sweep.cloud, front_end };
+        // 3. Cooperative: the policy's first messages of this frame.
+        out.messages = self.perception.open(&frame);
+        // 4. As ego: when to select among the replies, when to fuse.
+        if self.perception.is_ego {
+            let cfg = &self.perception.cfg;
+            if self.perception.exchange() == Exchange::Handshake {
+                out.timer(now_ns + ms_to_ns(cfg.select_wait_ms), Timer::Select { stamp_ns });
+            }
+            let fuse_at = (frame.end_ns + ms_to_ns(cfg.fusion_deadline_ms)).max(now_ns);
+            out.timer(fuse_at, Timer::Fuse { stamp_ns });
+        }
+        out
+    }
+
+    /// A message delivered to this CAV (already checked against its checksum). Kinds no stage
+    /// of this stack reads are ignored; an undecodable body is an error for the run to count.
+    pub fn on_message(&mut self, env: &Envelope) -> Result<StackOutput, String> {
+        let perception = matches!(
+            env.kind,
+            MessageKind::PerceptionRequest
+                | MessageKind::PerceptionReply
+                | MessageKind::Features
+                | MessageKind::Boxes
+        ) || (env.kind == MessageKind::RawCloud
+            && self.perception.cfg.cooperates());
+        if !perception {
+            return Ok(StackOutput::default());
+        }
+        let messages = self.perception.on_message(env, self.pose.as_ref())?;
+        Ok(StackOutput { messages, ..StackOutput::default() })
+    }
+}

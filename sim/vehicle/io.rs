@@ -1,0 +1,100 @@
+//! What goes into a vehicle stack and what comes out of it. Nothing here is I/O: the run turns
+//! outgoing messages into channel sends, timers into kernel events, and estimates into
+//! evaluation and output-sink calls.
+
+use crate::protocol::MessageKind;
+use crate::sensors::{GnssFix, OdometrySample};
+use slammot_algos::perception::Detection;
+use slammot_algos::{PointCloud, Pose2};
+use std::fmt;
+use std::sync::Arc;
+
+/// One LiDAR sweep of the CAV, handed over at its start.
+#[derive(Debug, Clone)]
+pub struct SweepInput {
+    /// Start of the sweep [ns]: the stamp of everything derived from it.
+    pub stamp_ns: u64,
+    /// End of the sweep [ns] (its last point).
+    pub end_ns: u64,
+    /// The points, in the sensor frame at the sweep start, with per-point time.
+    pub cloud: Arc<PointCloud>,
+    /// The reference localization at the sweep start (exact, as an RTK-INS would give it): the
+    /// input of the baseline pose sources. Stages read poses only through the
+    /// [`PoseSource`](slammot_algos::localization::PoseSource).
+    pub reference_pose: Pose2,
+}
+
+/// Sensor data of the CAV itself.
+#[derive(Debug, Clone)]
+pub enum SensorInput {
+    Lidar(SweepInput),
+    Gnss(GnssFix),
+    Odometry(OdometrySample),
+}
+
+/// A deadline the stack sets for itself. Each names the frame (sweep stamp) it belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Timer {
+    /// The single-vehicle front end of the frame is done (processing time elapsed).
+    FrontEnd { stamp_ns: u64 },
+    /// As ego: choose among the handshake replies of the frame.
+    Select { stamp_ns: u64 },
+    /// As ego: fuse what arrived for the frame.
+    Fuse { stamp_ns: u64 },
+}
+
+impl Timer {
+    /// The event-log text of this timer of CAV `cav`.
+    pub fn describe(&self, cav: usize, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Timer::FrontEnd { stamp_ns } => write!(f, "front-end cav{cav} sweep={stamp_ns}"),
+            Timer::Select { stamp_ns } => write!(f, "select cav{cav} sweep={stamp_ns}"),
+            Timer::Fuse { stamp_ns } => write!(f, "fuse cav{cav} sweep={stamp_ns}"),
+        }
+    }
+}
+
+/// A message the stack wants sent (its sender is the stack's CAV).
+#[derive(Debug, Clone)]
+pub struct Outgoing {
+    /// `None`: broadcast.
+    pub to: Option<u32>,
+    pub kind: MessageKind,
+    /// The sensor time the content refers to [ns].
+    pub stamp_ns: u64,
+    pub payload: Vec<u8>,
+    /// Feature cells carried (for the OPV2V-equivalent volume).
+    pub cells: u64,
+}
+
+/// Detections of one fused ego frame, in the ego's sensor frame at the sweep start.
+#[derive(Debug, Clone)]
+pub struct DetectionEstimate {
+    pub stamp_ns: u64,
+    pub detections: Vec<Detection>,
+    /// Neighbours whose data was fused.
+    pub fused_from: Vec<u32>,
+    /// The frame's own sweep (for snapshots and recordings).
+    pub cloud: Arc<PointCloud>,
+}
+
+/// What the stack estimates, for evaluation (detections today; pose and tracks to come).
+#[derive(Debug, Clone)]
+pub enum Estimate {
+    Detections(DetectionEstimate),
+}
+
+/// Everything one call into a stack produced, in the order it was produced.
+#[derive(Debug, Default)]
+pub struct StackOutput {
+    pub messages: Vec<Outgoing>,
+    /// `(at_ns, timer)`, scheduled by the run in this order.
+    pub timers: Vec<(u64, Timer)>,
+    pub estimates: Vec<Estimate>,
+}
+
+impl StackOutput {
+    pub fn timer(&mut self, at_ns: u64, timer: Timer) {
+        self.timers.push((at_ns, timer));
+    }
+}

@@ -1,0 +1,69 @@
+//! The per-vehicle algorithm stack: one [`VehicleStack`] per CAV, with no I/O and no truth.
+//!
+//! ```text
+//!   sensor data (LiDAR sweep, GNSS, wheel/IMU)   delivered messages    own timers
+//!                         \                            |                  /
+//!                          +------------- VehicleStack (frame.rs: the recipe) ------------+
+//!                          | local stages:  BEV front end (memoized across a sweep's runs) |
+//!                          | pose source:   the pose the CAV believes (oracle, noisy, ...)  |
+//!                          | cooperative:   selection exchange -> fusion -> detections      |
+//!                          +---------------------------------------------------------------+
+//!                         /                            |                  \
+//!            messages to send                   timers to set        estimates (detections today;
+//!                                                                     pose and tracks to come)
+//! ```
+//!
+//! The run owns world, truth, channel, evaluation and outputs; it hands each stack its own
+//! sensor data, its deliveries and its timers, and carries out what comes back
+//! ([`io::StackOutput`]). Local stages depend on the CAV's own sensors alone; cooperative ones
+//! on the policy, the budgets and the messages.
+
+mod build;
+mod frame;
+pub mod io;
+pub mod local;
+pub mod perception;
+
+pub use build::{build_stacks, detector, CavSpec};
+pub use io::{DetectionEstimate, Estimate, Outgoing, SensorInput, StackOutput, SweepInput, Timer};
+
+use crate::sensors::{GnssFix, OdometrySample};
+use local::LocalStages;
+use perception::CooperativePerception;
+use slammot_algos::localization::PoseSource;
+use slammot_algos::perception::BevGrid;
+
+/// The algorithm stack of one CAV.
+pub struct VehicleStack {
+    /// This CAV's id (index in the CAV list; its radio node).
+    pub id: u32,
+    local: LocalStages,
+    pose: Box<dyn PoseSource>,
+    perception: CooperativePerception,
+    /// The sweep waiting for its front end.
+    pending_sweep: Option<SweepInput>,
+    /// Latest own GNSS fix and odometry sample (inputs of the odometry stage to come).
+    latest_gnss: Option<GnssFix>,
+    latest_odometry: Option<OdometrySample>,
+}
+
+impl VehicleStack {
+    pub fn is_ego(&self) -> bool {
+        self.perception.is_ego
+    }
+
+    /// The BEV area the stack detects in (its sensor frame): where its detections are judged.
+    pub fn detection_area(&self) -> BevGrid {
+        self.perception.grid()
+    }
+
+    /// The name of the pose source (for logs).
+    pub fn pose_source(&self) -> &'static str {
+        self.pose.name()
+    }
+
+    /// The latest own GNSS fix and odometry sample received.
+    pub fn latest_motion(&self) -> (Option<&GnssFix>, Option<&OdometrySample>) {
+        (self.latest_gnss.as_ref(), self.latest_odometry.as_ref())
+    }
+}

@@ -1,0 +1,259 @@
+//! The messages of cooperative perception: what a frame opens, what a neighbour answers, what
+//! the ego selects, and how arriving data is stored for fusion.
+
+use super::state::{Content, EgoFrame, Frame, Received};
+use super::{CooperativePerception, Exchange};
+use crate::protocol::perception::{self as wire, Prefix, BROADCAST};
+use crate::protocol::{Envelope, MessageKind};
+use crate::vehicle::io::Outgoing;
+use slammot_algos::codec;
+use slammot_algos::localization::PoseSource;
+use slammot_algos::perception::fusion::{warp_mask, warp_values};
+use slammot_algos::perception::selection::{Candidate, EgoView, NeighbourView, Payload, Reply};
+use slammot_algos::perception::Detection;
+
+/// Requests older than this are forgotten [ns].
+const REQUEST_MEMORY_NS: u64 = 1_000_000_000;
+
+fn out(to: Option<u32>, kind: MessageKind, prefix: Prefix, body: &[u8], cells: u64) -> Outgoing {
+    Outgoing {
+        to,
+        kind,
+        stamp_ns: prefix.ego_stamp_ns,
+        payload: wire::encode(&prefix, body),
+        cells,
+    }
+}
+
+impl CooperativePerception {
+    /// A new frame: open the policy's exchange (broadcast payload, request or direct ask) and,
+    /// as ego, keep the frame for its fusion deadline.
+    pub fn open(&mut self, frame: &Frame) -> Vec<Outgoing> {
+        let mut msgs = Vec::new();
+        let own =
+            Prefix { target: BROADCAST, ego_stamp_ns: frame.stamp_ns, sender_pose: frame.believed };
+        let exchange = self.exchange();
+        if exchange == Exchange::Broadcast {
+            let fe = &frame.front_end;
+            let view = NeighbourView {
+                features: &fe.features,
+                confidence: &fe.confidence,
+                dynamic: &fe.dynamic,
+                ego_request: None,
+            };
+            msgs.extend(self.payload_message(None, own, frame, &self.policy.payload(&view)));
+        }
+        if self.is_ego && exchange != Exchange::Alone {
+            let request = if self.policy.sends_request_map() {
+                let g = self.grid();
+                codec::encode_quantized(g.rows(), g.cols(), &frame.front_end.request)
+            } else {
+                Vec::new()
+            };
+            if exchange == Exchange::Handshake {
+                let body = [&[0u8][..], &request].concat();
+                msgs.push(out(None, MessageKind::PerceptionRequest, own, &body, 0));
+            } else if exchange == Exchange::Direct {
+                for &to in &self.pr_targets {
+                    let p = Prefix { target: to, ..own };
+                    let body = [&[1u8][..], &request].concat();
+                    msgs.push(out(Some(to), MessageKind::PerceptionRequest, p, &body, 0));
+                }
+            }
+        }
+        if self.is_ego {
+            let pending = EgoFrame {
+                frame: frame.clone(),
+                replies: Vec::new(),
+                received: Default::default(),
+            };
+            self.state.pending.insert(frame.stamp_ns, pending);
+        }
+        self.state.prune_requests(frame.stamp_ns.saturating_sub(REQUEST_MEMORY_NS));
+        self.state.latest = Some(frame.clone());
+        msgs
+    }
+
+    /// Encodes what this CAV sends for `payload`.
+    fn payload_message(
+        &self,
+        to: Option<u32>,
+        prefix: Prefix,
+        f: &Frame,
+        payload: &Payload,
+    ) -> Option<Outgoing> {
+        let fe = &f.front_end;
+        let (kind, body, cells) = match payload {
+            Payload::Nothing => return None,
+            Payload::RawPoints { keep_every } => {
+                (MessageKind::RawCloud, codec::encode_points(&f.cloud, *keep_every), 0)
+            }
+            Payload::Boxes { min_score } => {
+                let kept: Vec<Detection> =
+                    fe.detections.iter().filter(|d| d.score >= *min_score).cloned().collect();
+                (MessageKind::Boxes, codec::encode_boxes(&kept), 0)
+            }
+            Payload::FullFeatures => (
+                MessageKind::Features,
+                codec::encode_full_features(&fe.features),
+                fe.features.num_cells() as u64,
+            ),
+            Payload::SparseFeatures { cells } => {
+                let m = fe.features.select_cells(cells);
+                (MessageKind::Features, codec::encode_sparse_features(&m), cells.len() as u64)
+            }
+        };
+        Some(out(to, kind, prefix, &body, cells))
+    }
+
+    /// A perception message delivered to this CAV. Undecodable bodies are an error (counted by
+    /// the run).
+    pub fn on_message(
+        &mut self,
+        env: &Envelope,
+        pose: &dyn PoseSource,
+    ) -> Result<Vec<Outgoing>, String> {
+        let (prefix, body) = wire::decode(&env.payload).map_err(|e| e.to_string())?;
+        if prefix.target != BROADCAST && prefix.target != self.id {
+            return Ok(Vec::new());
+        }
+        let claimed = prefix.sender_pose;
+        let prefix = Prefix {
+            sender_pose: pose.neighbour_pose(env.sender, env.stamp_ns, claimed),
+            ..prefix
+        };
+        match env.kind {
+            MessageKind::PerceptionRequest => self.on_request(env.sender, prefix, body),
+            MessageKind::PerceptionReply => self.on_reply(env.sender, prefix, body).map(|_| vec![]),
+            MessageKind::Features | MessageKind::Boxes | MessageKind::RawCloud => {
+                self.on_data(env.sender, env.kind, prefix, body).map(|_| vec![])
+            }
+            _ => Ok(Vec::new()),
+        }
+    }
+
+    /// As a neighbour: a request of `ego` (first round, or select).
+    fn on_request(
+        &mut self,
+        ego: u32,
+        prefix: Prefix,
+        body: &[u8],
+    ) -> Result<Vec<Outgoing>, String> {
+        let Some(latest) = self.state.latest.clone() else { return Ok(Vec::new()) };
+        let (round, rest) = body.split_first().ok_or("empty request")?;
+        let key = (ego, prefix.ego_stamp_ns);
+        if !rest.is_empty() {
+            let (_, _, n_e) = codec::decode_quantized(rest).map_err(|e| e.to_string())?;
+            let g = self.grid();
+            if n_e.len() != g.num_cells() {
+                return Err(format!(
+                    "request map of {} cells, grid has {}",
+                    n_e.len(),
+                    g.num_cells()
+                ));
+            }
+            let ego_in_me = latest.believed.between(&prefix.sender_pose);
+            self.state.requests.insert(key, warp_values(&g, &n_e, &g, &ego_in_me, 0.0));
+        }
+        let request = self.state.requests.get(&key).cloned();
+        let fe = &latest.front_end;
+        let view = NeighbourView {
+            features: &fe.features,
+            confidence: &fe.confidence,
+            dynamic: &fe.dynamic,
+            ego_request: request.as_deref(),
+        };
+        let answer =
+            Prefix { target: ego, ego_stamp_ns: prefix.ego_stamp_ns, sender_pose: latest.believed };
+        let msg = if *round == 0 {
+            let body = match self.policy.reply(&view) {
+                Some(Reply::MatchScore(s)) => [&[0u8][..], &s.to_le_bytes()].concat(),
+                Some(Reply::DynamicMask(m)) => [&[1u8][..], &codec::encode_mask(&m)].concat(),
+                None => return Ok(Vec::new()),
+            };
+            Some(out(Some(ego), MessageKind::PerceptionReply, answer, &body, 0))
+        } else {
+            self.payload_message(Some(ego), answer, &latest, &self.policy.payload(&view))
+        };
+        Ok(msg.into_iter().collect())
+    }
+
+    /// As ego: a first-round reply of `sender`.
+    fn on_reply(&mut self, sender: u32, prefix: Prefix, body: &[u8]) -> Result<(), String> {
+        let g = self.grid();
+        let Some(pending) = self.state.pending.get_mut(&prefix.ego_stamp_ns) else { return Ok(()) };
+        let (tag, rest) = body.split_first().ok_or("empty reply")?;
+        let reply = match tag {
+            0 => Reply::MatchScore(codec::Reader::new(rest).f64().map_err(|e| e.to_string())?),
+            1 => {
+                let mask = codec::decode_mask(rest).map_err(|e| e.to_string())?;
+                if mask.rows != g.rows() || mask.cols != g.cols() {
+                    return Err("mask does not match the grid".into());
+                }
+                let sender_in_ego = pending.frame.believed.between(&prefix.sender_pose);
+                Reply::DynamicMask(warp_mask(&g, &mask, &g, &sender_in_ego))
+            }
+            t => return Err(format!("unknown reply tag {t}")),
+        };
+        pending.replies.push((sender, reply));
+        Ok(())
+    }
+
+    /// As ego: data of `sender` (a broadcast, or the answer to this ego's frame).
+    fn on_data(
+        &mut self,
+        sender: u32,
+        kind: MessageKind,
+        prefix: Prefix,
+        body: &[u8],
+    ) -> Result<(), String> {
+        if !self.is_ego {
+            return Ok(());
+        }
+        let content = match kind {
+            MessageKind::Features => Content::Features(
+                codec::decode_features(body, &self.grid()).map_err(|e| e.to_string())?,
+            ),
+            MessageKind::Boxes => {
+                Content::Boxes(codec::decode_boxes(body).map_err(|e| e.to_string())?)
+            }
+            _ => Content::Cloud(codec::decode_points(body).map_err(|e| e.to_string())?),
+        };
+        let r = Received {
+            sender_stamp_ns: prefix.ego_stamp_ns,
+            sender_pose: prefix.sender_pose,
+            content,
+        };
+        if prefix.target == BROADCAST {
+            self.state.inbox.insert(sender, r);
+        } else if let Some(p) = self.state.pending.get_mut(&prefix.ego_stamp_ns) {
+            p.received.insert(sender, r);
+        }
+        Ok(())
+    }
+
+    /// As ego, at the selection time of frame `stamp_ns`: choose among the replies.
+    pub fn select(&mut self, stamp_ns: u64) -> Vec<Outgoing> {
+        let Some(p) = self.state.pending.get(&stamp_ns) else { return Vec::new() };
+        let fe = &p.frame.front_end;
+        let g = self.grid();
+        let view = EgoView {
+            grid: &g,
+            confidence: &fe.confidence,
+            dynamic: &fe.dynamic,
+            request: &fe.request,
+        };
+        let candidates: Vec<Candidate> =
+            p.replies.iter().map(|(id, r)| Candidate { id: *id, reply: Some(r.clone()) }).collect();
+        let prefix =
+            Prefix { target: BROADCAST, ego_stamp_ns: stamp_ns, sender_pose: p.frame.believed };
+        self.policy
+            .select(&view, &candidates)
+            .into_iter()
+            .map(|to| {
+                let p = Prefix { target: to, ..prefix };
+                out(Some(to), MessageKind::PerceptionRequest, p, &[1u8], 0)
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,80 @@
+//! The cooperative perception stage of one CAV: the message flow of its selection policy, as
+//! ego and as neighbour, and the fusion of what arrives.
+//!
+//! ```text
+//!  frame (front end F, C, D, N; believed pose) --> open(): by the policy's Exchange
+//!     | Broadcast (early, late, full, where2comm): payload to every CAV
+//!     | Handshake, as ego (when2com, who2com, ce): request (N_e) to every CAV
+//!     |        neighbours: on_request -> unicast reply (score or D_n)
+//!     |   select timer -> select(): policy.select(replies) -> unicast "select" to the chosen
+//!     |        chosen: on_request(select) -> unicast features (full or M . F_n)
+//!     | Direct, as ego (pr-selected): unicast "select" with N_e to the configured vehicles
+//!     v
+//!  fuse timer -> fuse(): warp with believed poses, fuse, decode -> detections estimate
+//! ```
+//! Lost or late messages are simply not fused.
+
+mod exchange;
+mod fuse;
+pub mod state;
+
+use crate::config::PerceptionConfig;
+use slammot_algos::perception::fusion::FeatureFusion;
+use slammot_algos::perception::selection::{Handshake, SelectionPolicy};
+use slammot_algos::perception::{BevGrid, ClassicalBevDetector};
+use state::PerceptionState;
+use std::sync::Arc;
+
+/// How a policy's messages flow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Exchange {
+    /// No cooperation.
+    Alone,
+    /// Every CAV broadcasts its payload unasked (early, late, full, where2comm).
+    Broadcast,
+    /// The ego opens a first round, then selects (when2com, who2com, ce).
+    Handshake,
+    /// The ego asks chosen vehicles directly with its request map (pr-selected).
+    Direct,
+}
+
+/// Cooperative perception of one CAV.
+pub struct CooperativePerception {
+    /// This CAV's id (index in the CAV list).
+    pub id: u32,
+    pub is_ego: bool,
+    pub cfg: PerceptionConfig,
+    pub policy: Box<dyn SelectionPolicy>,
+    pub detector: Arc<ClassicalBevDetector>,
+    pub fusion: Box<dyn FeatureFusion>,
+    /// Sensor height above ground [m], for merging raw clouds.
+    pub sensor_height_m: f64,
+    /// `pr-selected`: the CAVs to ask (never this one).
+    pub pr_targets: Vec<u32>,
+    /// Length and width of this CAV [m] (its own footprint, centred on its sensor).
+    pub own_size_m: [f64; 2],
+    pub state: PerceptionState,
+}
+
+impl CooperativePerception {
+    /// The message flow of the configured policy.
+    pub fn exchange(&self) -> Exchange {
+        if !self.cfg.cooperates() {
+            return Exchange::Alone;
+        }
+        match (self.policy.handshake(), self.policy.sends_request_map()) {
+            (Handshake::None, false) => Exchange::Broadcast,
+            (Handshake::None, true) => Exchange::Direct,
+            _ => Exchange::Handshake,
+        }
+    }
+
+    pub fn grid(&self) -> BevGrid {
+        self.detector.params.pillars.grid
+    }
+
+    /// Whether this CAV runs its front end on every sweep (as ego, or to serve egos).
+    pub fn needs_front_end(&self) -> bool {
+        self.is_ego || self.cfg.cooperates()
+    }
+}
