@@ -82,6 +82,10 @@ pub struct SweepArgs {
     /// Run only share K of N (`K/N`, 1-based), for job arrays.
     #[arg(long)]
     pub shard: Option<String>,
+    /// Compute every run from scratch instead of sharing the local products (LiDAR sweeps,
+    /// front ends) of runs that differ only in policy, budget and radio. Results are identical.
+    #[arg(long)]
+    pub no_reuse: bool,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,

@@ -3,29 +3,77 @@
 use super::args::{PlotArgs, SweepArgs};
 use super::CliError;
 use slammot::config::PlotSpec;
-use slammot::run::{run as run_scenario, RunOptions};
-use slammot::scenario::parse_scenario_with_overrides;
+use slammot::local::{local_key_of, LocalProducts};
+use slammot::run::{run as run_scenario, run_with, RunOptions};
+use slammot::scenario::{parse_scenario_with_overrides, Scenario};
 use slammot::sweep::{self, ExecOptions, Metrics, RunSpec, Runner};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, OnceLock};
 
-/// Runs one sweep point: the scenario with the run's overrides, at the run's seed.
+type Shared = Arc<OnceLock<Result<Arc<LocalProducts>, String>>>;
+
+/// Runs one sweep point: the scenario with the run's overrides, at the run's seed. With `reuse`,
+/// the runs of one local key (`slammot::local`) share their local products, built by whichever
+/// run of the group needs them first and dropped when the group is done.
 struct ScenarioRunner {
     source: String,
     file_name: String,
+    reuse: bool,
+    shared: Mutex<BTreeMap<String, Shared>>,
+    /// Largest memory held by one group's products [bytes], for the summary line.
+    peak_retained_bytes: Mutex<usize>,
+}
+
+impl ScenarioRunner {
+    fn scenario(&self, spec: &RunSpec) -> Result<Scenario, String> {
+        parse_scenario_with_overrides(&self.source, &self.file_name, &spec.overrides)
+            .map_err(|e| e.to_string())
+    }
+
+    fn products(&self, key: &str, scn: &Scenario, seed: u64) -> Result<Arc<LocalProducts>, String> {
+        let cell: Shared = {
+            let mut map = self.shared.lock().unwrap_or_else(|e| e.into_inner());
+            map.entry(key.to_string()).or_default().clone()
+        };
+        cell.get_or_init(|| {
+            LocalProducts::new(scn, seed, true).map(Arc::new).map_err(|e| e.to_string())
+        })
+        .clone()
+    }
 }
 
 impl Runner for ScenarioRunner {
     fn run(&self, spec: &RunSpec, run_dir: &Path) -> Result<Metrics, String> {
-        let scn = parse_scenario_with_overrides(&self.source, &self.file_name, &spec.overrides)
-            .map_err(|e| e.to_string())?;
+        let scn = self.scenario(spec)?;
         let opts = RunOptions {
             seed: Some(spec.seed),
             out_dir: Some(run_dir.to_path_buf()),
             ..RunOptions::default()
         };
-        let outcome = run_scenario(&scn, &opts).map_err(|e| e.to_string())?;
-        Ok(outcome.metrics)
+        let outcome = if self.reuse {
+            let key = local_key_of(&scn, spec.seed);
+            run_with(&scn, &opts, &*self.products(&key, &scn, spec.seed)?)
+        } else {
+            run_scenario(&scn, &opts)
+        };
+        Ok(outcome.map_err(|e| e.to_string())?.metrics)
+    }
+
+    fn group_key(&self, spec: &RunSpec) -> Option<String> {
+        if !self.reuse {
+            return None;
+        }
+        // A run whose scenario does not load fails alone (its own error is recorded by `run`).
+        self.scenario(spec).ok().map(|scn| local_key_of(&scn, spec.seed))
+    }
+
+    fn group_done(&self, key: &str) {
+        let cell = self.shared.lock().unwrap_or_else(|e| e.into_inner()).remove(key);
+        if let Some(Ok(p)) = cell.as_deref().and_then(|c| c.get()) {
+            let mut peak = self.peak_retained_bytes.lock().unwrap_or_else(|e| e.into_inner());
+            *peak = (*peak).max(p.retained_bytes());
+        }
     }
 }
 
@@ -62,7 +110,13 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
         progress: !a.quiet,
         ..ExecOptions::default()
     };
-    let runner = ScenarioRunner { source, file_name };
+    let runner = ScenarioRunner {
+        source,
+        file_name,
+        reuse: !a.no_reuse,
+        shared: Mutex::new(BTreeMap::new()),
+        peak_retained_bytes: Mutex::new(0),
+    };
     let summary =
         sweep::execute(&plan, &runner, &out, &opts).map_err(|e| CliError::failed(e.to_string()))?;
     println!(
@@ -74,6 +128,13 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
         summary.ok,
         summary.failures.len()
     );
+    let peak = *runner.peak_retained_bytes.lock().unwrap_or_else(|e| e.into_inner());
+    if runner.reuse && summary.executed > 0 {
+        println!(
+            "local products: shared per seed and scene, largest group held {:.1} MiB",
+            peak as f64 / (1024.0 * 1024.0)
+        );
+    }
     for f in &summary.failures {
         eprintln!("run {} ({}, seed {}) failed: {}", f.index, f.run_id, f.seed, f.error);
     }

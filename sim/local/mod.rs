@@ -18,7 +18,7 @@
 mod key;
 mod memo;
 
-pub use key::{local_key, LOCAL_KEY_HEX, NON_LOCAL_SECTIONS};
+pub use key::{local_key, local_key_of, LOCAL_KEY_HEX, NON_LOCAL_SECTIONS};
 pub use memo::{FrontEndMemo, SweepMemo, SweepProduct};
 
 use crate::kernel::RngStreams;

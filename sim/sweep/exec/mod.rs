@@ -5,6 +5,8 @@
 //!                                      \--otherwise--> todo --rayon pool (jobs)--> runner.run
 //!                                                        each: clean runs/<id>/, run, catch
 //!                                                        panic, write result.json atomically
+//!                                                        one group of runs at a time (runs
+//!                                                        sharing the runner's group key)
 //! all selected result.json (re-read, index order) --> results.csv
 //! ```
 //!
@@ -40,6 +42,34 @@ use super::table::{write_results, RESULTS_FILE};
 pub trait Runner: Sync {
     /// Runs `spec`, writing any outputs under `run_dir`.
     fn run(&self, spec: &RunSpec, run_dir: &Path) -> Result<Metrics, String>;
+
+    /// Runs with the same key share what the runner computes once for them (the simulator's
+    /// local products). The engine runs one group at a time, in the order of the group's first
+    /// run, its runs in parallel; `None` (the default) puts a run in a group of its own.
+    fn group_key(&self, _spec: &RunSpec) -> Option<String> {
+        None
+    }
+
+    /// Every run of group `key` has finished: the runner may drop what it kept for it.
+    fn group_done(&self, _key: &str) {}
+}
+
+/// The runs of `todo` by group key, in order of each group's first run.
+fn groups<'a>(
+    runner: &dyn Runner,
+    todo: &[&'a RunSpec],
+) -> Vec<(Option<String>, Vec<&'a RunSpec>)> {
+    let mut out: Vec<(Option<String>, Vec<&RunSpec>)> = Vec::new();
+    for spec in todo {
+        match runner.group_key(spec) {
+            Some(k) => match out.iter_mut().find(|(g, _)| g.as_deref() == Some(k.as_str())) {
+                Some((_, runs)) => runs.push(spec),
+                None => out.push((Some(k), vec![spec])),
+            },
+            None => out.push((None, vec![spec])),
+        }
+    }
+    out
 }
 
 /// How to execute a plan.
@@ -170,22 +200,29 @@ pub fn execute(
     } else {
         opts.jobs
     };
-    let outcomes: Vec<Option<Result<RunStatus, SweepError>>> = thread_pool(jobs)?.install(|| {
-        todo.par_iter()
-            .map(|spec| {
-                if is_cancelled(opts) {
-                    return None;
-                }
-                let result = run_one(plan, spec, runner, out);
-                if matches!(result, Ok(RunStatus::Failed)) {
-                    let f = failed_now.fetch_add(1, Ordering::SeqCst) + 1;
-                    bar.set_message(progress::message(skipped, f));
-                }
-                bar.inc(1);
-                Some(result)
-            })
-            .collect()
-    });
+    let pool = thread_pool(jobs)?;
+    let mut outcomes: Vec<Option<Result<RunStatus, SweepError>>> = Vec::new();
+    for (key, runs) in groups(runner, &todo) {
+        outcomes.extend(pool.install(|| {
+            runs.par_iter()
+                .map(|spec| {
+                    if is_cancelled(opts) {
+                        return None;
+                    }
+                    let result = run_one(plan, spec, runner, out);
+                    if matches!(result, Ok(RunStatus::Failed)) {
+                        let f = failed_now.fetch_add(1, Ordering::SeqCst) + 1;
+                        bar.set_message(progress::message(skipped, f));
+                    }
+                    bar.inc(1);
+                    Some(result)
+                })
+                .collect::<Vec<_>>()
+        }));
+        if let Some(k) = key {
+            runner.group_done(&k);
+        }
+    }
     bar.finish_and_clear();
     let mut executed = 0;
     for outcome in outcomes.into_iter().flatten() {
