@@ -1,5 +1,5 @@
 //! The validated scenario sections that belong to the stages rather than to the world:
-//! `[channel]`, `[messages]`, `[perception]` and `[output]`. The scenario loader validates them
+//! `[channel]`, `[messages]`, `[perception]`, `[output]`, `[slam]` and `[tracking]`. The scenario loader validates them
 //! (so `slammot validate` reports their problems with file, line and key); the run, the stack
 //! and the CLI read them.
 //!
@@ -13,8 +13,10 @@ pub mod messages;
 pub mod output;
 pub mod perception;
 pub mod section;
+pub mod stages;
 
 pub use messages::MessagesConfig;
 pub use output::{OutputConfig, PlotSpec};
 pub use perception::PerceptionConfig;
 pub use section::{from_section, SectionError};
+pub use stages::{SlamConfig, TrackingConfig};

@@ -22,8 +22,10 @@ pub struct Scenario {
     pub perception: crate::config::PerceptionConfig,
     /// `[output]`: plots of sweeps.
     pub output: crate::config::OutputConfig,
-    /// Pass-through tables, validated by their consumers.
-    pub slam: toml::Table,
+    /// `[slam]` and `[tracking]`: the stages to come (no keys yet).
+    pub slam: crate::config::SlamConfig,
+    pub tracking: crate::config::TrackingConfig,
+    /// `[sweep]`: passed through, validated by the sweep engine.
     pub sweep: toml::Table,
 }
 

@@ -26,7 +26,8 @@ pub fn scenario(c: &mut Checks, r: &RawScenario, file_name: &str) -> Scenario {
         messages: section(c, crate::config::MessagesConfig::from_table(&r.messages)),
         perception: section(c, crate::config::PerceptionConfig::from_table(&r.perception)),
         output: section(c, crate::config::OutputConfig::from_table(&r.output)),
-        slam: r.slam.clone(),
+        slam: section(c, crate::config::SlamConfig::from_table(&r.slam)),
+        tracking: section(c, crate::config::TrackingConfig::from_table(&r.tracking)),
         sweep: r.sweep.clone(),
     }
 }
