@@ -19,8 +19,6 @@ pub struct CavState {
     pub path_history: VecDeque<[f64; 2]>,
     /// Encoded raw sweep waiting for its processing time to elapse.
     pub pending_raw: Option<(u64, Arc<Vec<u8>>)>,
-    /// KITTI scans written so far.
-    pub scans_written: u32,
 }
 
 impl CavState {
@@ -34,7 +32,6 @@ impl CavState {
             seq: 0,
             path_history: VecDeque::new(),
             pending_raw: None,
-            scans_written: 0,
         }
     }
 

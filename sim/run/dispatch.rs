@@ -92,12 +92,13 @@ impl Sim<'_> {
         };
         let gt = self.ground_truth_boxes(cav, t, pose);
         let dets = scored(&est.detections);
-        if let Some(r) = self.recorder.as_mut() {
+        if !self.sinks.is_empty() {
             let world: Vec<(OrientedBox, f64)> =
                 dets.iter().map(|(b, s)| (b.transformed(&pose), *s)).collect();
-            let topic = format!("/cav/{}/detections", self.cavs[cav].name);
-            if let Err(e) = r.detections(est.stamp_ns, &topic, &world) {
-                self.log.record(t, u64::MAX, format!("recording failed: {e}"));
+            for sink in &mut self.sinks {
+                if let Err(e) = sink.detections(t, &self.cavs[cav].name, &world) {
+                    self.log.record(t, u64::MAX, format!("recording failed: {e}"));
+                }
             }
         }
         self.eval.frame(cav as u32, est.stamp_ns, pose, &dets, gt, est.fused_from);

@@ -5,6 +5,7 @@ use super::evaluation::Evaluation;
 use super::events::Event;
 use super::outcomes::Outcomes;
 use super::radio::RadioGeometry;
+use super::sinks::{KittiScans, RecordingSink, Sink};
 use super::tallies::{SensorLog, Tallies};
 use crate::config::SectionError;
 use crate::kernel::{
@@ -12,7 +13,6 @@ use crate::kernel::{
     SimTime,
 };
 use crate::local::{LocalError, LocalProducts};
-use crate::record::Recorder;
 use crate::scenario::Scenario;
 use crate::sensors::{Gnss, Lidar, Odometry, StaticIndex};
 use crate::sweep::Metrics;
@@ -117,8 +117,8 @@ pub fn run_with(
     if let Some(dir) = &opts.out_dir {
         sim.write_outputs(dir, seed, &metrics)?;
     }
-    if let Some(r) = sim.recorder.take() {
-        r.finish().map_err(rec_err)?;
+    for sink in std::mem::take(&mut sim.sinks) {
+        sink.finish()?;
     }
     Ok(RunOutcome {
         seed,
@@ -147,9 +147,8 @@ pub(super) struct Sim<'a> {
     pub tallies: Tallies,
     pub outcomes: Outcomes,
     pub sensor_log: SensorLog,
-    pub recorder: Option<Recorder<std::io::BufWriter<std::fs::File>>>,
-    /// Folder of KITTI scans, when `[output] kitti_scans` is set and there is an output folder.
-    pub kitti_dir: Option<PathBuf>,
+    /// Recording and scan exports (see [`super::sinks`]).
+    pub sinks: Vec<Box<dyn Sink>>,
     /// BEV snapshot of the first ego frame past the middle of the run.
     pub snapshot: Option<slammot_reports::plot::BevScene>,
     pub end: SimTime,
@@ -194,19 +193,12 @@ impl<'a> Sim<'a> {
         let stacks = build_stacks(scn, &specs, &streams, local.front_ends.clone());
         let egos: Vec<u32> = stacks.iter().filter(|s| s.is_ego()).map(|s| s.id).collect();
         let frame_ns = SimDuration::from_secs_f64(1.0 / scn.sensors.lidar.frame_rate_hz).0;
-        let mut recorder = match &opts.record {
-            Some(p) => {
-                // The recording may go into the output folder, which need not exist yet.
-                if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
-                    std::fs::create_dir_all(dir)
-                        .map_err(|err| RunError::Io { path: dir.to_path_buf(), err })?;
-                }
-                Some(Recorder::create(p).map_err(rec_err)?)
-            }
-            None => None,
-        };
-        if let Some(r) = recorder.as_mut() {
-            r.static_scene(0, world.static_scene(), &world.lane_polylines(1.0)).map_err(rec_err)?;
+        let mut sinks: Vec<Box<dyn Sink>> = Vec::new();
+        if let Some(p) = &opts.record {
+            sinks.push(Box::new(RecordingSink::create(p, world)?));
+        }
+        if let Some(dir) = opts.out_dir.as_ref().filter(|_| scn.output.kitti_scans) {
+            sinks.push(Box::new(KittiScans::new(dir.join("kitti"))));
         }
         let sim = Sim {
             scn,
@@ -225,13 +217,8 @@ impl<'a> Sim<'a> {
             tallies: Tallies::default(),
             outcomes: Outcomes::default(),
             sensor_log: SensorLog::default(),
-            recorder,
+            sinks,
             snapshot: None,
-            kitti_dir: opts
-                .out_dir
-                .as_ref()
-                .filter(|_| scn.output.kitti_scans)
-                .map(|d| d.join("kitti")),
             end: SimTime::ZERO + SimDuration::from_secs_f64(scn.scenario.duration_s),
             failure: None,
         };

@@ -1,12 +1,11 @@
 //! Files in the field's formats beside a run's own CSVs: per-frame detection and ground-truth
 //! boxes (OpenCOOD-style evaluation, world coordinates), TUM trajectories per CAV (for evo),
-//! and on request KITTI `.bin` scans per CAV (for KISS-ICP and most LiDAR tools).
+//! (KITTI `.bin` scans are written as the run goes, by the `KittiScans` sink).
 
 use super::driver::{RunError, Sim};
-use slammot_algos::{PointCloud, Pose2};
+use slammot_algos::Pose2;
 use slammot_reports::export::{
-    write_detection_csv, write_ground_truth_csv, write_kitti_bin, write_tum, DetectionRow,
-    GroundTruthRow,
+    write_detection_csv, write_ground_truth_csv, write_tum, DetectionRow, GroundTruthRow,
 };
 use slammot_reports::metrics::trajectory::StampedPose;
 use std::path::Path;
@@ -65,18 +64,6 @@ impl Sim<'_> {
             }
         }
         Ok(())
-    }
-
-    /// A delivered sweep as `kitti/<cav>/<frame>.bin`, when `[output] kitti_scans` is set.
-    pub fn export_scan(&mut self, cav: usize, cloud: &PointCloud) -> Result<(), RunError> {
-        let Some(root) = self.kitti_dir.clone() else { return Ok(()) };
-        let dir = root.join(&self.cavs[cav].name);
-        std::fs::create_dir_all(&dir).map_err(|err| RunError::Io { path: dir.clone(), err })?;
-        let n = self.cavs[cav].scans_written;
-        self.cavs[cav].scans_written += 1;
-        write_with(&dir.join(format!("{n:06}.bin")), |b| {
-            write_kitti_bin(b, cloud).map_err(|e| e.to_string())
-        })
     }
 }
 

@@ -1,9 +1,10 @@
 //! Handlers of the world's periodic sources: every CAV's sensors (their data goes to its stack),
 //! the radio workloads of `[messages]` (beacons, raw sharing), and ground-truth sampling.
 
-use super::driver::{rec_err, RunError, Sim};
+use super::driver::{RunError, Sim};
 use super::events::Event;
 use super::sensing::WorldSweepContext;
+use super::sinks::SweepEvent;
 use crate::kernel::{Context, SimDuration, SimTime};
 
 /// The kernel context handlers schedule their follow-up events through.
@@ -90,14 +91,16 @@ impl Sim<'_> {
                 RunError::Sensors(format!("sweep of CAV {cav} at {} ns out of order", now.0))
             })?;
         self.sensor_log.lidar(now, cav, &sweep);
-        self.export_scan(cav, &sweep.cloud)?;
-        if let Some(r) = self.recorder.as_mut() {
-            // The cloud's frame `cav/<name>/lidar`, placed at the sweep start, then the cloud.
-            let name = &self.cavs[cav].name;
-            let base = Pose3::new(start.pose, self.index.ground_z_m());
-            let mount = Pose3::new(Pose2::IDENTITY, lp.mount_height_m);
-            r.cav_frames(now.0, name, base, mount).map_err(rec_err)?;
-            r.point_cloud(now.0, name, &sweep.cloud).map_err(rec_err)?;
+        let event = SweepEvent {
+            t: now,
+            cav,
+            name: &self.cavs[cav].name,
+            base: Pose3::new(start.pose, self.index.ground_z_m()),
+            mount: Pose3::new(Pose2::IDENTITY, lp.mount_height_m),
+            cloud: &sweep.cloud,
+        };
+        for sink in &mut self.sinks {
+            sink.sweep(&event)?;
         }
         let sweep_end = now + self.lidar.sweep_duration();
         if self.scn.messages.raw_sharing {
@@ -158,8 +161,8 @@ impl Sim<'_> {
             Event::GroundTruth,
         );
         self.tallies.ground_truth_times.push(now);
-        if let Some(r) = self.recorder.as_mut() {
-            super::tallies::record_vehicles(r, self.world, now).map_err(rec_err)?;
+        for sink in &mut self.sinks {
+            sink.vehicles(now, self.world)?;
         }
         Ok(())
     }

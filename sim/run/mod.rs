@@ -31,6 +31,7 @@ mod outputs;
 mod plots;
 mod radio;
 mod sensing;
+pub mod sinks;
 mod tallies;
 
 pub use driver::{run, run_with, ProgressFn, RunError, RunOptions, RunOutcome};
