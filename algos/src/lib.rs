@@ -11,9 +11,11 @@
 //!      +--> (odometry, place recognition, relative pose, factor graph, tracking: later stages)
 //!
 //!  geometry: Pose2 (SE(2)), Pose3 (SE(2) + height), OrientedBox / Box3, rotated BEV IoU
+//!  assignment: rectangular min-cost (Hungarian) assignment with an optional gate
 //!  bev:      BevGrid, FeatureMap, BinaryMask (rasters shared by perception and place recognition)
 //! ```
 
+pub mod assignment;
 pub mod bev;
 pub mod codec;
 pub mod geometry;

@@ -39,3 +39,15 @@ pub enum MetricError {
     #[error("invalid parameter {name}: {reason}")]
     InvalidParameter { name: &'static str, reason: String },
 }
+
+impl From<slammot_algos::assignment::AssignmentError> for MetricError {
+    fn from(e: slammot_algos::assignment::AssignmentError) -> Self {
+        use slammot_algos::assignment::AssignmentError as A;
+        match e {
+            A::RaggedMatrix { row, len, expected } => {
+                MetricError::RaggedMatrix { what: "cost matrix", row, len, expected }
+            }
+            A::NonFinite { value, .. } => MetricError::NonFinite { what: "assignment cost", value },
+        }
+    }
+}

@@ -27,14 +27,14 @@
 //! switch categories (transfer, ascend, migrate) are not reported; `num_switches` equals its
 //! `num_switches`.
 
+mod assignment;
 mod clear_mot;
-mod hungarian;
 mod rmse;
 #[cfg(test)]
 mod tests;
 
+pub use assignment::{gated_assignment, hungarian};
 pub use clear_mot::{clear_mot, ClearMotParams, ClearMotResult, MatchRecord};
-pub use hungarian::{gated_assignment, hungarian};
 pub use rmse::{per_object_rmse, pooled_rmse, ObjectRmse, RmseComponents};
 
 use serde::{Deserialize, Serialize};

@@ -1,6 +1,7 @@
-//! Hand-computed CLEAR-MOT, Hungarian and RMSE cases. Tolerance 1e-9.
+//! Hand-computed CLEAR-MOT, assignment-wrapper and RMSE cases. Tolerance 1e-9.
 
 use super::*;
+use crate::metrics::MetricError;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 const TOL: f64 = 1e-9;
@@ -24,68 +25,23 @@ fn close(a: Option<f64>, b: f64) -> bool {
     a.is_some_and(|a| (a - b).abs() < TOL)
 }
 
-fn brute_force_min(cost: &[Vec<f64>]) -> f64 {
-    // Rows <= cols: try every injective map of rows to columns.
-    fn rec(cost: &[Vec<f64>], row: usize, used: &mut Vec<bool>) -> f64 {
-        if row == cost.len() {
-            return 0.0;
-        }
-        let mut best = f64::INFINITY;
-        for j in 0..used.len() {
-            if !used[j] {
-                used[j] = true;
-                best = best.min(cost[row][j] + rec(cost, row + 1, used));
-                used[j] = false;
-            }
-        }
-        best
-    }
-    rec(cost, 0, &mut vec![false; cost[0].len()])
-}
-
-fn assignment_cost(cost: &[Vec<f64>], a: &[Option<usize>]) -> f64 {
-    a.iter().enumerate().filter_map(|(i, j)| j.map(|j| cost[i][j])).sum()
-}
-
 #[test]
-fn hungarian_hand_computed_3x3() {
-    // Optimum: row0 -> col1 (1), row1 -> col0 (2), row2 -> col2 (2), total 5.
+fn assignment_keeps_the_metric_api() {
+    // The solver and its own tests live in slammot_algos::assignment; here only the wrappers.
     let cost = vec![vec![4.0, 1.0, 3.0], vec![2.0, 0.0, 5.0], vec![3.0, 2.0, 2.0]];
     assert_eq!(hungarian(&cost), Ok(vec![Some(1), Some(0), Some(2)]));
-}
-
-#[test]
-fn hungarian_rectangular_both_ways() {
-    let wide = vec![vec![5.0, 1.0, 9.0], vec![1.0, 2.0, 9.0]];
-    assert_eq!(hungarian(&wide), Ok(vec![Some(1), Some(0)]));
     let tall = vec![vec![5.0, 1.0], vec![1.0, 2.0], vec![0.5, 0.6]];
-    // Best two-of-three: row0 -> col1 (1) + row2 -> col0 (0.5) = 1.5.
     assert_eq!(hungarian(&tall), Ok(vec![Some(1), None, Some(0)]));
     assert_eq!(hungarian(&[]), Ok(vec![]));
-}
-
-#[test]
-fn hungarian_matches_brute_force_on_fixed_matrices() {
-    for k in 0..40u64 {
-        let (n, m) = (1 + (k % 4) as usize, 1 + (k % 4) as usize + (k % 3) as usize);
-        let cost: Vec<Vec<f64>> = (0..n)
-            .map(|i| {
-                (0..m)
-                    .map(|j| (((i as u64 * 37 + j as u64 * 101 + k * 53) % 97) as f64) * 0.25)
-                    .collect()
-            })
-            .collect();
-        let a = hungarian(&cost).unwrap_or_default();
-        let got = assignment_cost(&cost, &a);
-        let want = brute_force_min(&cost);
-        assert!((got - want).abs() < TOL, "case k={k}: hungarian {got} vs brute force {want}");
-    }
-}
-
-#[test]
-fn hungarian_rejects_ragged_and_non_finite() {
-    assert!(hungarian(&[vec![1.0, 2.0], vec![1.0]]).is_err());
-    assert!(hungarian(&[vec![f64::NAN]]).is_err());
+    assert_eq!(
+        hungarian(&[vec![1.0, 2.0], vec![1.0]]),
+        Err(MetricError::RaggedMatrix { what: "cost matrix", row: 1, len: 1, expected: 2 })
+    );
+    assert!(matches!(hungarian(&[vec![f64::NAN]]), Err(MetricError::NonFinite { .. })));
+    // Two pairs within the 2 m gate beat one closer pair; NaN is outside the gate.
+    let dist = vec![vec![0.1, 2.0, f64::NAN], vec![2.0, 9.0, 5.0]];
+    assert_eq!(gated_assignment(&dist, 2.0), Ok(vec![(0, 1), (1, 0)]));
+    assert_eq!(gated_assignment(&dist, 0.05), Ok(vec![]));
 }
 
 #[test]
