@@ -10,9 +10,10 @@
 //!      |
 //!      +--> (odometry, place recognition, relative pose, factor graph, tracking: later stages)
 //!
-//!  geometry: Pose2 (SE(2)), Pose3 (SE(2) + height), OrientedBox / Box3, rotated BEV IoU
+//!  geometry:   Pose2 (SE(2)), Pose3 (SE(2) + height), Se3, OrientedBox / Box3, BEV IoU;
+//!              lie: Exp / Log, adjoints, Jacobians, covariance propagation (SE(2), SE(3))
 //!  assignment: rectangular min-cost (Hungarian) assignment with an optional gate
-//!  bev:      BevGrid, FeatureMap, BinaryMask (rasters shared by perception and place recognition)
+//!  bev:        BevGrid, FeatureMap, BinaryMask (rasters of perception and place recognition)
 //! ```
 
 pub mod assignment;
@@ -21,4 +22,4 @@ pub mod codec;
 pub mod geometry;
 pub mod perception;
 
-pub use geometry::{bev_iou, Box3, LidarPoint, OrientedBox, PointCloud, Pose2, Pose3};
+pub use geometry::{bev_iou, Box3, LidarPoint, OrientedBox, PointCloud, Pose2, Pose3, Se3};

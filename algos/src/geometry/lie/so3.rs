@@ -3,8 +3,8 @@
 //! eqs. 143-146). Rotation vectors `theta` [rad] are axis times angle; the Jacobians are valid
 //! for angles below 2 pi, Log returns angles in [0, pi].
 //!
-//! Near zero the closed forms divide small by small; below `SMALL_RAD` (1e-2 rad) Taylor series of
-//! enough terms for full `f64` accuracy replace them.
+//! Near zero the closed forms divide small by small; below `SMALL_RAD` (1e-2 rad) Taylor series
+//! of enough terms for full `f64` accuracy replace them.
 
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
