@@ -14,11 +14,14 @@
 //!              lie: Exp / Log, adjoints, Jacobians, covariance propagation (SE(2), SE(3))
 //!  assignment: rectangular min-cost (Hungarian) assignment with an optional gate
 //!  bev:        BevGrid, FeatureMap, BinaryMask (rasters of perception and place recognition)
+//!  conformance (feature `conformance`): test macros checking stage implementations
 //! ```
 
 pub mod assignment;
 pub mod bev;
 pub mod codec;
+#[cfg(feature = "conformance")]
+pub mod conformance;
 pub mod geometry;
 pub mod perception;
 

@@ -1,0 +1,141 @@
+//! Every stage implementation of this crate against its trait's contract (the macros of
+//! `slammot_algos::conformance`), default parameters and the edges of their knobs, plus checks
+//! that the shared fixtures are not vacuous.
+
+use slammot_algos::conformance::fixtures::{scene, scene_detector};
+use slammot_algos::conformance::selection::protocol_candidates;
+use slammot_algos::perception::fusion::{
+    observes, AttentionFusion, AttentionParams, FusionMode, MaxFusion, MeanFusion,
+};
+use slammot_algos::perception::selection::{
+    policy_by_name, Ce, CeParams, Early, EarlyParams, Full, FullParams, Late, LateParams,
+    NoCooperation, PrSelected, PrSelectedParams, SelectionPolicy, When2com, When2comParams,
+    Where2comm, Where2commParams, Who2com, Who2comParams,
+};
+use slammot_algos::perception::ClassicalBevDetector;
+use slammot_algos::{
+    bev_detector_conformance, feature_fusion_conformance, selection_policy_conformance,
+};
+
+const POLICY_NAMES: [&str; 9] =
+    ["none", "early", "late", "full", "when2com", "who2com", "where2comm", "ce", "pr-selected"];
+
+fn by_name(name: &str) -> Box<dyn SelectionPolicy> {
+    policy_by_name(name).unwrap_or_else(|| panic!("no policy {name}"))
+}
+
+selection_policy_conformance!(none, NoCooperation);
+selection_policy_conformance!(early, Early::default());
+selection_policy_conformance!(early_quarter, Early { params: EarlyParams { budget: 0.25 } });
+selection_policy_conformance!(early_zero, Early { params: EarlyParams { budget: 0.0 } });
+selection_policy_conformance!(late, Late::default());
+selection_policy_conformance!(late_all, Late { params: LateParams { budget: 0.0 } });
+selection_policy_conformance!(full, Full::default());
+selection_policy_conformance!(full_two, Full { params: FullParams { budget: 2.0 } });
+selection_policy_conformance!(full_zero, Full { params: FullParams { budget: 0.0 } });
+selection_policy_conformance!(where2comm, Where2comm::default());
+selection_policy_conformance!(
+    where2comm_capped,
+    Where2comm { params: Where2commParams { budget: 0.0, max_cells: 50 } }
+);
+selection_policy_conformance!(when2com, When2com::default());
+selection_policy_conformance!(when2com_zero, When2com { params: When2comParams { budget: 0.0 } });
+selection_policy_conformance!(who2com, Who2com::default());
+selection_policy_conformance!(who2com_three, Who2com { params: Who2comParams { budget: 3.0 } });
+selection_policy_conformance!(who2com_zero, Who2com { params: Who2comParams { budget: 0.0 } });
+selection_policy_conformance!(ce, Ce::default());
+selection_policy_conformance!(
+    ce_one_neighbour_few_cells,
+    Ce {
+        params: CeParams {
+            max_neighbours: 1,
+            max_cells: 30,
+            min_new_cells: 0,
+            ..Default::default()
+        }
+    }
+);
+selection_policy_conformance!(pr_selected, PrSelected::default());
+selection_policy_conformance!(
+    pr_selected_some,
+    PrSelected {
+        params: PrSelectedParams { selected: vec![12, 99, 3, 41, 0], ..Default::default() }
+    }
+);
+selection_policy_conformance!(by_name_ce, *by_name("ce"));
+
+feature_fusion_conformance!(attention, AttentionFusion::default());
+feature_fusion_conformance!(
+    attention_sharp_no_context,
+    AttentionFusion {
+        params: AttentionParams {
+            temperature: 0.0,
+            context_weight: 0.0,
+            window_cells: 0,
+            ..Default::default()
+        }
+    }
+);
+feature_fusion_conformance!(
+    attention_soft_wide,
+    AttentionFusion {
+        params: AttentionParams { temperature: 10.0, window_cells: 40, ..Default::default() }
+    }
+);
+feature_fusion_conformance!(max, MaxFusion);
+feature_fusion_conformance!(mean, MeanFusion);
+feature_fusion_conformance!(mode_max, *FusionMode::Max.stage());
+
+bev_detector_conformance!(classical_opv2v, ClassicalBevDetector::default());
+bev_detector_conformance!(classical_square, scene_detector());
+
+#[test]
+fn policy_names_round_trip() {
+    for name in POLICY_NAMES {
+        assert_eq!(by_name(name).name(), name);
+    }
+    assert!(policy_by_name("no-such-policy").is_none());
+}
+
+#[test]
+fn documented_empty_selections() {
+    // "nothing is exchanged"; Full: "most neighbours asked" = 0; Who2com: "number of
+    // neighbours selected" = 0; PrSelected: only the listed vehicles, none by default.
+    let s = scene();
+    let silent: [&dyn SelectionPolicy; 4] = [
+        &NoCooperation,
+        &Full { params: FullParams { budget: 0.0 } },
+        &Who2com { params: Who2comParams { budget: 0.0 } },
+        &PrSelected::default(),
+    ];
+    for p in silent {
+        let c = protocol_candidates(p, s);
+        assert!(p.select(&s.ego_view(), &c).is_empty(), "{} selected someone", p.name());
+    }
+}
+
+#[test]
+fn fixtures_are_not_vacuous() {
+    let s = scene();
+    assert!(!s.ego.front.detections.is_empty(), "the ego sees no car");
+    assert!(s.neighbours.iter().filter(|n| !n.front.detections.is_empty()).count() >= 3);
+    assert!(s.neighbours.iter().any(|n| n.cloud.is_empty()), "no neighbour with an empty sweep");
+    // Every policy that asks anyone asks someone here, and the handshake policies choose.
+    for name in POLICY_NAMES.into_iter().filter(|n| !["none", "pr-selected"].contains(n)) {
+        let p = by_name(name);
+        let c = protocol_candidates(p.as_ref(), s);
+        let got = p.select(&s.ego_view(), &c);
+        assert!(!got.is_empty(), "{name} selects nobody in the scene");
+        if ["who2com", "ce"].contains(&name) {
+            assert!(got.len() < c.len(), "{name} selects everybody: {got:?}");
+        }
+    }
+    // Fusion meets cells that several agents observe.
+    let all: Vec<_> =
+        std::iter::once(s.ego.front.features.clone()).chain(s.warped_features()).collect();
+    let shared = (0..s.grid.num_cells())
+        .filter(|&i| all.iter().filter(|m| observes(m, i)).count() >= 2)
+        .count();
+    assert!(shared > 3000, "only {shared} cells observed by two agents or more");
+    assert_eq!(slammot_algos::conformance::fusion::input_lists().len(), 2 * s.neighbours.len() + 3);
+}
