@@ -10,13 +10,21 @@
 //!      |
 //!      +--> (odometry, place recognition, relative pose, factor graph, tracking: later stages)
 //!
+//!  geometry:   Pose2 (SE(2)), Pose3 (SE(2) + height), Se3, OrientedBox / Box3, BEV IoU;
+//!              lie: Exp / Log, adjoints, Jacobians, covariance propagation (SE(2), SE(3))
+//!  assignment: rectangular min-cost (Hungarian) assignment with an optional gate
+//!  bev:        BevGrid, FeatureMap, BinaryMask (rasters of perception and place recognition)
+//!  conformance (feature `conformance`): test macros checking stage implementations
 //!  localization: PoseSource (oracle, noisy, constant-offset; later the cooperative SLAM estimate)
-//!  geometry: Pose2 (SE(2)), Pose3 (SE(2) + height), OrientedBox / Box3, rotated BEV IoU
 //! ```
 
+pub mod assignment;
+pub mod bev;
 pub mod codec;
+#[cfg(feature = "conformance")]
+pub mod conformance;
 pub mod geometry;
 pub mod localization;
 pub mod perception;
 
-pub use geometry::{bev_iou, Box3, LidarPoint, OrientedBox, PointCloud, Pose2, Pose3};
+pub use geometry::{bev_iou, Box3, LidarPoint, OrientedBox, PointCloud, Pose2, Pose3, Se3};
