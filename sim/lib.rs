@@ -3,7 +3,7 @@
 
 pub mod cli;
 pub mod config;
-pub mod kernel;
+pub use slammot_kernel as kernel;
 pub mod protocol;
 pub mod provenance;
 pub mod record;

@@ -4,7 +4,7 @@
 //! the order they were scheduled (FIFO for equal times). This is the only tie-break rule, and
 //! it does not depend on the payload or on any hash.
 
-use super::SimTime;
+use crate::SimTime;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 

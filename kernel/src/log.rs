@@ -1,7 +1,7 @@
 //! The event log: a running hash over every processed event, and optionally the records, so
 //! two runs can be compared and the first differing event named.
 
-use super::SimTime;
+use crate::SimTime;
 use sha2::{Digest, Sha256};
 
 /// One processed event as the log sees it.

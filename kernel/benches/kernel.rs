@@ -4,7 +4,7 @@
 //! so the queue stays at its size (the steady state of a running simulation).
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
-use slammot::kernel::{EventQueue, SimTime};
+use slammot_kernel::{EventQueue, SimTime};
 
 const OPS: u64 = 100_000;
 

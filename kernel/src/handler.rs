@@ -1,6 +1,6 @@
 //! Handlers: what per-vehicle stacks and world processes implement to receive events.
 
-use super::{EventQueue, SimDuration, SimTime};
+use crate::{EventQueue, SimDuration, SimTime};
 
 /// Lets a handler schedule follow-up events while it handles one.
 pub struct Context<'a, E> {
