@@ -1,21 +1,28 @@
-//! Kernel event rate: schedule-and-pop throughput with 1k and 100k pending events.
+//! Kernel event rate: schedule-and-pop throughput with 1k and 100k pending events, and with a
+//! cancellation per event.
 //!
 //! Each iteration pops the earliest event and schedules a successor a pseudo-random delay later,
-//! so the queue stays at its size (the steady state of a running simulation).
+//! so the queue stays at its size (the steady state of a running simulation). The cancelling
+//! variant also schedules a second successor and cancels it, as the channel's MAC does when a
+//! backoff freezes.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use slammot_kernel::{EventQueue, SimTime};
 
 const OPS: u64 = 100_000;
 
+fn xorshift(x: &mut u64) -> u64 {
+    *x ^= *x << 13;
+    *x ^= *x >> 7;
+    *x ^= *x << 17;
+    *x
+}
+
 fn filled(pending: u64) -> EventQueue<u64> {
     let mut q = EventQueue::new();
     let mut x = 0x9E37_79B9_7F4A_7C15u64;
     for i in 0..pending {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        q.schedule(SimTime(x % 1_000_000_000), i);
+        q.schedule(SimTime(xorshift(&mut x) % 1_000_000_000), i);
     }
     q
 }
@@ -24,10 +31,17 @@ fn churn(q: &mut EventQueue<u64>) {
     let mut x = 0x2545_F491_4F6C_DD1Du64;
     for _ in 0..OPS {
         let Some(e) = q.pop() else { break };
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        q.schedule(SimTime(e.time.0 + x % 100_000_000), e.payload);
+        q.schedule(SimTime(e.time.0 + xorshift(&mut x) % 100_000_000), e.payload);
+    }
+}
+
+fn churn_cancelling(q: &mut EventQueue<u64>) {
+    let mut x = 0x2545_F491_4F6C_DD1Du64;
+    for _ in 0..OPS {
+        let Some(e) = q.pop() else { break };
+        let doomed = q.schedule(SimTime(e.time.0 + xorshift(&mut x) % 100_000_000), u64::MAX);
+        q.schedule(SimTime(e.time.0 + xorshift(&mut x) % 100_000_000), e.payload);
+        q.cancel(doomed);
     }
 }
 
@@ -39,6 +53,9 @@ fn bench(c: &mut Criterion) {
             b.iter_batched_ref(|| filled(pending), churn, BatchSize::LargeInput)
         });
     }
+    g.bench_function("pop_schedule_cancel_1000_pending", |b| {
+        b.iter_batched_ref(|| filled(1_000), churn_cancelling, BatchSize::LargeInput)
+    });
     g.finish();
 }
 

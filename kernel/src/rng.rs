@@ -3,6 +3,12 @@
 //! The stream seed is the SHA-256 of the master seed, the entity id and the purpose string,
 //! so streams are independent of each other, of creation order and of the platform. Nothing
 //! is ever seeded from entropy.
+//!
+//! Second level, for consumers that need many streams cheaply (the channel: one per node and
+//! purpose): a [`StreamFamily`] is the 32-byte seed of one `(seed, entity, purpose)`, derived by
+//! the same rule, and its members are the ChaCha stream ids of that seed (`set_stream`), so a
+//! member costs no hashing. Member 0 is the plain stream: `family(e, p).member(0)` draws
+//! exactly what `stream(e, p)` draws.
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -37,6 +43,45 @@ impl RngStreams {
     pub fn stream(&self, entity: u64, purpose: &str) -> StreamRng {
         StreamRng::from_seed(stream_seed(self.seed, entity, purpose))
     }
+
+    /// The family of streams of `purpose` for `entity`; see [`StreamFamily`].
+    pub fn family(&self, entity: u64, purpose: &str) -> StreamFamily {
+        StreamFamily::from_seed(stream_seed(self.seed, entity, purpose))
+    }
+}
+
+/// Streams sharing one 32-byte seed, told apart by their ChaCha stream id.
+///
+/// Member `id` is `StreamRng::from_seed(seed)` with `set_stream(id)`: members are independent
+/// of each other and of creation order, and cost one generator setup each.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StreamFamily {
+    seed: [u8; 32],
+}
+
+impl StreamFamily {
+    /// The family of a 32-byte seed (normally [`stream_seed`], via [`RngStreams::family`]).
+    pub fn from_seed(seed: [u8; 32]) -> Self {
+        Self { seed }
+    }
+
+    /// The family's seed.
+    pub fn seed(&self) -> [u8; 32] {
+        self.seed
+    }
+
+    /// The member with ChaCha stream id `id`.
+    pub fn member(&self, id: u64) -> StreamRng {
+        let mut rng = StreamRng::from_seed(self.seed);
+        rng.set_stream(id);
+        rng
+    }
+
+    /// A member id laid out as `(group << 32) | index`, for families indexed by two small
+    /// numbers (the channel: purpose and node).
+    pub const fn member_id(group: u32, index: u32) -> u64 {
+        ((group as u64) << 32) | index as u64
+    }
 }
 
 #[cfg(test)]
@@ -68,5 +113,23 @@ mod tests {
         let mut r2 = StreamRng::from_seed(stream_seed(1, 0, "test"));
         assert_eq!(v, r2.gen::<u64>());
         assert_ne!(stream_seed(1, 0, "test"), stream_seed(1, 0, "tesu"));
+    }
+
+    fn first<R: Rng>(mut r: R) -> [u64; 3] {
+        [r.gen(), r.gen(), r.gen()]
+    }
+
+    #[test]
+    fn family_members_are_chacha_stream_ids_of_the_stream_seed() {
+        let s = RngStreams::new(42);
+        let fam = s.family(0, "channel");
+        assert_eq!(fam.seed(), stream_seed(42, 0, "channel"));
+        assert_eq!(first(fam.member(0)), first(s.stream(0, "channel")));
+        let id = StreamFamily::member_id(2, 7);
+        assert_eq!(id, (2 << 32) | 7);
+        let mut by_hand = StreamRng::from_seed(stream_seed(42, 0, "channel"));
+        by_hand.set_stream(id);
+        assert_eq!(first(fam.member(id)), first(by_hand));
+        assert_ne!(first(fam.member(id)), first(fam.member(StreamFamily::member_id(2, 8))));
     }
 }
