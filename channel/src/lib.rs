@@ -18,8 +18,10 @@
 //!     -> Gilbert-Elliott burst loss -> corruption -> message: Delivered | Dropped(reason)
 //! ```
 //!
-//! Determinism: events are ordered by `(time, seq)`; randomness comes only from ChaCha8 streams
-//! derived from the seed per (purpose, node); no map iteration order reaches results.
+//! Determinism: events are ordered by `(time, seq)` in the kernel's queue
+//! ([`slammot_kernel::EventQueue`]); randomness comes only from ChaCha8 streams of the seed's
+//! kernel stream family, one member per (purpose, node) ([`slammot_kernel::StreamFamily`]); no
+//! map iteration order reaches results.
 //!
 //! Use: build a [`Medium`] from a validated [`ChannelConfig`], call [`Medium::send`] when a
 //! vehicle offers a message, wake up at [`Medium::next_wakeup_ns`] and call

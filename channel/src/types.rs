@@ -5,12 +5,13 @@ use serde::Serialize;
 use std::fmt;
 use std::sync::Arc;
 
-/// A node (vehicle, roadside unit) of the medium, `0..n_nodes`.
+/// A node (vehicle, roadside unit) of the medium, `0..n_nodes`. A plain `u32` (callers do
+/// arithmetic on it); `slammot_kernel::NodeId` is the typed form and converts with `From`.
 pub type NodeId = u32;
 
-/// Identifier of a message handed to [`crate::Medium::send`], unique within a medium.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
-pub struct MessageId(pub u64);
+/// Identifier of a message handed to [`crate::Medium::send`], unique within a medium (the
+/// kernel's id type).
+pub use slammot_kernel::MessageId;
 
 /// Where a message goes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -7,8 +7,7 @@ use super::outcomes::Outcomes;
 use super::radio::RadioGeometry;
 use crate::config::SectionError;
 use crate::kernel::{
-    stream_seed, Context, EventLog, EventQueue, EventRecord, Handler, RngStreams, SimDuration,
-    SimTime,
+    Context, EventLog, EventQueue, EventRecord, Handler, RngStreams, SimDuration, SimTime,
 };
 use crate::record::Recorder;
 use crate::scenario::Scenario;
@@ -128,7 +127,7 @@ impl<'a> Sim<'a> {
         let sensor_err = |e: crate::sensors::SensorError| RunError::Sensors(e.to_string());
         let streams = RngStreams::new(seed);
         let cav_ids = world.cav_ids();
-        let medium = Medium::new(&scn.channel, cav_ids.len(), stream_seed(seed, 0, "channel"))
+        let medium = Medium::new(&scn.channel, cav_ids.len(), streams.family(0, "channel").seed())
             .map_err(|e| section_err(SectionError::new(format!("channel.{}", e.key), e.message)))?;
         let mut cavs: Vec<CavState> = cav_ids
             .iter()

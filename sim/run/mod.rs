@@ -4,7 +4,7 @@
 //! ```text
 //!  Scenario --> World (precomputed traffic) --> StaticIndex (ray casting, radio obstruction)
 //!     |                                              |
-//!     |   kernel queue (time, seq)          Medium (own queue, co-simulated)
+//!     |   kernel queue (time, seq)          Medium (own kernel queue, co-simulated)
 //!     |     LidarSweep / Gnss / Odometry      send(bytes) --> frames --> Delivered / Dropped
 //!     |     Beacon / RawShareReady      ---->     ^                          |
 //!     |     GroundTruth                           +------- RadioGeometry <----+ (positions, LOS)

@@ -37,6 +37,7 @@ use messages::MsgRec;
 use node::NodeMac;
 use queue::{Ev, EventQueue};
 use rand_chacha::ChaCha8Rng;
+use slammot_kernel::StreamFamily;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
@@ -88,7 +89,8 @@ pub struct Medium {
 }
 
 impl Medium {
-    /// A medium for nodes `0..n_nodes`, all randomness drawn from streams of `seed`.
+    /// A medium for nodes `0..n_nodes`, all randomness drawn from members of the stream family
+    /// of `seed` ([`slammot_kernel::StreamFamily`]).
     pub fn new(
         config: &ChannelConfig,
         n_nodes: usize,
@@ -130,6 +132,7 @@ impl Medium {
             burst_bytes: config.budget.burst_bytes.unwrap_or(rate),
         });
         let ids = 0..n_nodes as u32;
+        let streams = StreamFamily::from_seed(seed);
         Ok(Self {
             cfg: config.clone(),
             n_nodes,
@@ -145,9 +148,9 @@ impl Medium {
             faults_post,
             dropouts,
             buckets: (0..n_nodes).map(|_| bucket.clone().map(TokenBucket::new)).collect(),
-            rng_mac: ids.clone().map(|i| stream(seed, Purpose::Mac, i)).collect(),
-            rng_rx: ids.clone().map(|i| stream(seed, Purpose::Rx, i)).collect(),
-            rng_prop: ids.map(|i| stream(seed, Purpose::Propagation, i)).collect(),
+            rng_mac: ids.clone().map(|i| stream(&streams, Purpose::Mac, i)).collect(),
+            rng_rx: ids.clone().map(|i| stream(&streams, Purpose::Rx, i)).collect(),
+            rng_prop: ids.map(|i| stream(&streams, Purpose::Propagation, i)).collect(),
             stats: ChannelStats::new(n_nodes),
             out: Vec::new(),
             in_air: 0,

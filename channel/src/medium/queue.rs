@@ -1,11 +1,12 @@
-//! The medium's internal event queue, ordered by `(time, seq)`: equal times keep insertion
-//! order. Entries can be removed by key (a frozen backoff cancels its access event).
+//! The medium's internal events and their queue: the kernel's [`slammot_kernel::EventQueue`]
+//! with times in plain nanoseconds. Events pop by `(time, seq)`, equal times in insertion
+//! order; an event can be cancelled by its key (a frozen backoff cancels its access event).
 
 use crate::types::{DropReason, NodeId};
-use std::collections::BTreeMap;
+use slammot_kernel::SimTime;
 
 /// Key of a queued event.
-pub(super) type EventKey = (u64, u64);
+pub(super) type EventKey = slammot_kernel::EventKey;
 
 /// Internal events of the medium.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,34 +32,27 @@ pub(super) enum Ev {
 /// Events by `(time, seq)`.
 #[derive(Debug, Default)]
 pub(super) struct EventQueue {
-    map: BTreeMap<EventKey, Ev>,
-    seq: u64,
+    inner: slammot_kernel::EventQueue<Ev>,
 }
 
 impl EventQueue {
     /// Schedules `ev` at `t_ns`; returns its key.
     pub fn push(&mut self, t_ns: u64, ev: Ev) -> EventKey {
-        let key = (t_ns, self.seq);
-        self.seq += 1;
-        self.map.insert(key, ev);
-        key
+        self.inner.schedule(SimTime(t_ns), ev)
     }
 
-    /// Cancels an event.
+    /// Cancels an event (no effect when it already popped or was cancelled).
     pub fn remove(&mut self, key: EventKey) {
-        self.map.remove(&key);
+        self.inner.cancel(key);
     }
 
     /// Time of the earliest event.
     pub fn peek_time(&self) -> Option<u64> {
-        self.map.first_key_value().map(|(k, _)| k.0)
+        self.inner.peek_time().map(SimTime::as_nanos)
     }
 
     /// Pops the earliest event if its time is `<= until_ns`.
     pub fn pop_until(&mut self, until_ns: u64) -> Option<(u64, Ev)> {
-        match self.map.first_key_value() {
-            Some((k, _)) if k.0 <= until_ns => self.map.pop_first().map(|(k, ev)| (k.0, ev)),
-            _ => None,
-        }
+        self.inner.pop_until(SimTime(until_ns)).map(|e| (e.time.as_nanos(), e.payload))
     }
 }
