@@ -8,12 +8,15 @@
 //! due at that event's time (and after it, by `seq`). So every pending key is greater than the
 //! last popped key, which is what lets [`EventQueue::cancel`] tell a pending key from a spent
 //! one without a table of every event: only the cancelled keys above the last popped key are
-//! remembered. A cancelled entry stays in the heap until it reaches the top, where it is
-//! discarded, so the top of the heap is always a pending event.
+//! remembered (a set for membership, a min-heap to forget them in order). A cancelled entry
+//! stays in the heap until it reaches the top, where it is discarded, so the top of the heap is
+//! always a pending event. Cancelling costs a set insert and a heap push; events that are never
+//! cancelled pay one emptiness check per pop.
 
 use crate::SimTime;
-use std::cmp::Ordering;
-use std::collections::{BTreeSet, BinaryHeap};
+use std::cmp::{Ordering, Reverse};
+use std::collections::{BinaryHeap, HashSet};
+use std::hash::{BuildHasherDefault, Hasher};
 
 /// Handle of a scheduled event: its due time and sequence number. Ordered like the queue.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -77,8 +80,11 @@ pub struct EventQueue<E> {
     next_seq: u64,
     /// Key of the last popped event; every pending key is greater.
     last_popped: Option<EventKey>,
-    /// Cancelled keys above `last_popped`, in the heap or already discarded from its top.
-    cancelled: BTreeSet<EventKey>,
+    /// Cancelled keys above `last_popped`, in the heap or already discarded from its top
+    /// (membership only; never iterated).
+    cancelled: HashSet<EventKey, BuildHasherDefault<KeyHasher>>,
+    /// The same keys, smallest first, to forget them once an event above them pops.
+    cancelled_order: BinaryHeap<Reverse<EventKey>>,
     /// Pending (scheduled, neither popped nor cancelled) events.
     live: usize,
 }
@@ -89,7 +95,8 @@ impl<E> Default for EventQueue<E> {
             heap: BinaryHeap::new(),
             next_seq: 0,
             last_popped: None,
-            cancelled: BTreeSet::new(),
+            cancelled: HashSet::default(),
+            cancelled_order: BinaryHeap::new(),
             live: 0,
         }
     }
@@ -118,6 +125,7 @@ impl<E> EventQueue<E> {
         if spent || key.seq >= self.next_seq || !self.cancelled.insert(key) {
             return false;
         }
+        self.cancelled_order.push(Reverse(key));
         self.live -= 1;
         self.discard_cancelled_top();
         true
@@ -130,8 +138,10 @@ impl<E> EventQueue<E> {
         self.live -= 1;
         self.last_popped = Some(key);
         // Cancelled keys below the popped one were discarded already: they are spent now.
-        while self.cancelled.first().is_some_and(|c| *c < key) {
-            self.cancelled.pop_first();
+        while self.cancelled_order.peek().is_some_and(|c| c.0 < key) {
+            if let Some(Reverse(c)) = self.cancelled_order.pop() {
+                self.cancelled.remove(&c);
+            }
         }
         self.discard_cancelled_top();
         Some(e)
@@ -169,6 +179,27 @@ impl<E> EventQueue<E> {
         while self.heap.peek().is_some_and(|top| self.cancelled.contains(&top.0.key())) {
             self.heap.pop();
         }
+    }
+}
+
+/// Hashes the few integers of an [`EventKey`] by multiply and rotate (fixed, no random state:
+/// the set it serves is only asked for membership, so its layout never reaches results).
+#[derive(Default)]
+struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x517c_c1b7_2722_0a95);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
     }
 }
 
@@ -233,6 +264,19 @@ mod tests {
         assert_eq!(q.peek_time(), Some(SimTime(7)));
         assert_eq!(q.pop_until(SimTime(6)).map(|e| e.payload), None);
         assert_eq!(q.pop_until(SimTime(7)).map(|e| e.payload), Some('b'));
+    }
+
+    #[test]
+    fn a_discarded_key_stays_cancelled_when_earlier_events_arrive() {
+        let mut q = EventQueue::new();
+        q.schedule(SimTime(10), 'x');
+        let d = q.schedule(SimTime(50), 'd');
+        assert_eq!(q.pop().map(|e| e.payload), Some('x'));
+        assert!(q.cancel(d), "d is the top: discarded at once");
+        q.schedule(SimTime(20), 'y');
+        assert!(!q.cancel(d));
+        assert_eq!(q.len(), 1);
+        assert_eq!(drain(&mut q), vec!['y']);
     }
 
     #[test]
