@@ -2,7 +2,7 @@
 //! SLAMMOT over a lossy, bandwidth-limited V2V channel.
 
 pub mod config;
-pub mod kernel;
+pub use slammot_kernel as kernel;
 pub mod local;
 pub mod protocol;
 pub mod provenance;

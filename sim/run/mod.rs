@@ -4,7 +4,7 @@
 //! ```text
 //!  Scenario --> World (precomputed traffic) --> StaticIndex (ray casting, radio obstruction)
 //!     |                                              |
-//!     |   kernel queue (time, seq)          Medium (own queue, co-simulated)
+//!     |   kernel queue (time, seq)          Medium (own kernel queue, co-simulated)
 //!     |     LidarSweep / Gnss / Odometry  --> VehicleStack of the CAV (sim/vehicle)
 //!     |     Stack timers                  <--   messages, timers, estimates (dispatch.rs)
 //!     |     Beacon / RawShareReady  -----> send(bytes) --> frames --> Delivered / Dropped
