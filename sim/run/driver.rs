@@ -1,6 +1,7 @@
 //! The run loop: co-simulates the kernel queue and the channel medium.
 
 use super::cav::CavState;
+pub use super::error::RunError;
 use super::evaluation::Evaluation;
 use super::events::Event;
 use super::outcomes::Outcomes;
@@ -11,7 +12,7 @@ use crate::config::SectionError;
 use crate::kernel::{
     Context, EventLog, EventQueue, EventRecord, Handler, RngStreams, SimDuration, SimTime,
 };
-use crate::local::{LocalError, LocalProducts};
+use crate::local::LocalProducts;
 use crate::scenario::Scenario;
 use crate::sensors::{Gnss, Lidar, Odometry, StaticIndex};
 use crate::sweep::Metrics;
@@ -21,7 +22,6 @@ use rand::Rng;
 use slammot_channel::{ChannelEvent, Medium};
 use std::path::PathBuf;
 use std::sync::Arc;
-use thiserror::Error;
 
 /// Called as a run goes with (simulated ms done, simulated ms in all); a CLI draws a bar with it.
 pub type ProgressFn = Arc<dyn Fn(u64, u64) + Send + Sync>;
@@ -61,36 +61,6 @@ pub struct RunOutcome {
     pub event_digest: String,
     pub records: Option<Vec<EventRecord>>,
     pub metrics: Metrics,
-}
-
-/// Why a run stopped. All are fatal for the run; outputs already written stay.
-#[derive(Debug, Error)]
-pub enum RunError {
-    #[error("{file}: {err}")]
-    Section { file: String, err: SectionError },
-    #[error("world: {0}")]
-    World(String),
-    #[error("sensors: {0}")]
-    Sensors(String),
-    #[error("{path}: {err}")]
-    Io { path: PathBuf, err: std::io::Error },
-    #[error("recording: {0}")]
-    Record(String),
-    #[error("local products were built for seed {built}, the run has seed {run}")]
-    LocalSeed { built: u64, run: u64 },
-}
-
-impl From<LocalError> for RunError {
-    fn from(e: LocalError) -> Self {
-        match e {
-            LocalError::World(e) => RunError::World(e.to_string()),
-            LocalError::Sensors(e) => RunError::Sensors(e.to_string()),
-        }
-    }
-}
-
-pub(super) fn rec_err(e: impl std::fmt::Display) -> RunError {
-    RunError::Record(e.to_string())
 }
 
 /// Runs a scenario to its end, computing its local products as it goes (nothing retained).

@@ -20,7 +20,7 @@ fn write_with(
 ) -> Result<(), RunError> {
     let mut buf = Vec::new();
     f(&mut buf).map_err(|e| io_err(path, e))?;
-    super::outputs::write_file_at(path, &buf)
+    super::files::write_file_at(path, &buf)
 }
 
 impl Sim<'_> {

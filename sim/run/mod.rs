@@ -22,9 +22,11 @@
 mod cav;
 mod dispatch;
 mod driver;
+mod error;
 pub mod evaluation;
 mod events;
 mod exports;
+mod files;
 mod handlers;
 mod outcomes;
 mod outputs;

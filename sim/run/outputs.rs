@@ -1,6 +1,7 @@
 //! The run's metrics and the writing of its output folder.
 
 use super::driver::{RunError, Sim};
+use super::files::write_file_at;
 use crate::protocol::MessageKind;
 use crate::sweep::Metrics;
 use std::io::Write;
@@ -8,16 +9,6 @@ use std::path::Path;
 
 fn write_file(dir: &Path, name: &str, content: &[u8]) -> Result<(), RunError> {
     write_file_at(&dir.join(name), content)
-}
-
-/// Writes `content` to a temporary file beside `path`, then renames it: a killed run leaves
-/// whole files or none.
-pub(super) fn write_file_at(path: &Path, content: &[u8]) -> Result<(), RunError> {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp"));
-    std::fs::write(&tmp, content)
-        .and_then(|_| std::fs::rename(&tmp, path))
-        .map_err(|err| RunError::Io { path: path.to_path_buf(), err })
 }
 
 impl Sim<'_> {

@@ -9,7 +9,7 @@
 //!      --finish()------------------->
 //! ```
 
-use super::driver::{rec_err, RunError};
+use super::error::{rec_err, RunError};
 use crate::kernel::SimTime;
 use crate::record::Recorder;
 use crate::world::World;
@@ -128,6 +128,6 @@ impl Sink for KittiScans {
             path: path.clone(),
             err: std::io::Error::other(err.to_string()),
         })?;
-        super::outputs::write_file_at(&path, &buf)
+        super::files::write_file_at(&path, &buf)
     }
 }

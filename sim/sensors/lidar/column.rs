@@ -2,7 +2,7 @@
 //! an item listed in several cells is tested once per column) and the vehicles of the
 //! current time slice, sorted by where they start.
 
-use super::span::{Span, SphereTerms};
+use super::span::{ColumnRay, Span, SphereTerms};
 use super::vehicles::PreparedBox;
 use crate::sensors::scene_index::crossings::{
     circle_chord, edge_crossing, pair_crossings, Crossing,
@@ -16,15 +16,6 @@ pub(crate) struct ColumnScratch {
     pub spans: Vec<Span>,
     stamps: Vec<u32>,
     epoch: u32,
-}
-
-/// The column's 2D ray in the world: origin, unit direction, sensor height, horizontal reach.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct ColumnRay {
-    pub o: [f64; 2],
-    pub u: [f64; 2],
-    pub z0: f64,
-    pub s_lim: f64,
 }
 
 impl ColumnScratch {

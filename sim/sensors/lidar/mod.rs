@@ -31,11 +31,12 @@ use crate::kernel::{SimDuration, SimTime};
 use crate::scene::{DynamicBox, PointLabel};
 use crate::sensors::scene_index::StaticIndex;
 use crate::sensors::{LidarParams, SensorError, SweepStats};
-use column::{ColumnRay, ColumnScratch};
+use column::ColumnScratch;
 use rand::distributions::Bernoulli;
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 use slammot_algos::{LidarPoint, PointCloud, Pose2, Pose3};
+use span::ColumnRay;
 use span::{Beam, Span};
 use vehicles::PreparedBox;
 

@@ -127,3 +127,12 @@ mod tests {
         assert!(sphere_hit(&sp, &beam(10.0)).is_none());
     }
 }
+
+/// The column's 2D ray in the world: origin, unit direction, sensor height, horizontal reach.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ColumnRay {
+    pub o: [f64; 2],
+    pub u: [f64; 2],
+    pub z0: f64,
+    pub s_lim: f64,
+}

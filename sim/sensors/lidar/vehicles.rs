@@ -1,8 +1,7 @@
 //! Vehicles for one time slice of a sweep: boxes prepared once per slice (the sensor's own
 //! vehicle removed), each tested per column with a bounding-circle rejection first.
 
-use super::column::ColumnRay;
-use super::span::Span;
+use super::span::{ColumnRay, Span};
 use crate::scene::{DynamicBox, PointLabel};
 use crate::sensors::scene_index::crossings::rect_interval;
 
