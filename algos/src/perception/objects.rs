@@ -198,13 +198,21 @@ fn edge_distances(p: &[f64; 2], yaw: f64, e: &[f64; 4]) -> (f64, f64) {
 /// not fooled by the two faces of an L (a right triangle has the same area in two poses).
 fn lshape_yaw(pts: &[[f64; 2]]) -> f64 {
     let mut best = (0.0, f64::NEG_INFINITY);
+    let mut uv: Vec<[f64; 2]> = Vec::with_capacity(pts.len());
     for k in 0..90 {
         let yaw = f64::from(k).to_radians();
-        let e = spans(pts, yaw);
-        let score: f64 = pts
+        // The projections of `spans` and `edge_distances`, computed once per angle.
+        let (s, c) = yaw.sin_cos();
+        uv.clear();
+        uv.extend(pts.iter().map(|p| [c * p[0] + s * p[1], -s * p[0] + c * p[1]]));
+        let mut e = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+        for &[u, v] in &uv {
+            e = [e[0].min(u), e[1].max(u), e[2].min(v), e[3].max(v)];
+        }
+        let score: f64 = uv
             .iter()
-            .map(|p| {
-                let (du, dv) = edge_distances(p, yaw, &e);
+            .map(|&[u, v]| {
+                let (du, dv) = ((u - e[0]).min(e[1] - u), (v - e[2]).min(e[3] - v));
                 1.0 / du.min(dv).max(CLOSENESS_FLOOR_M)
             })
             .sum();

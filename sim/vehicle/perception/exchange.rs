@@ -222,7 +222,7 @@ impl CooperativePerception {
         let r = Received {
             sender_stamp_ns: prefix.ego_stamp_ns,
             sender_pose: prefix.sender_pose,
-            content,
+            content: std::sync::Arc::new(content),
         };
         if prefix.target == BROADCAST {
             self.state.inbox.insert(sender, r);

@@ -33,21 +33,21 @@ impl CooperativePerception {
         let rel = |r: &Received| ego.believed.between(&r.sender_pose);
         let feats: Vec<FusionInput> = inputs
             .iter()
-            .filter_map(|(_, r)| match &r.content {
+            .filter_map(|(_, r)| match r.content.as_ref() {
                 Content::Features(f) => Some(FusionInput { features: f, sender_in_ego: rel(r) }),
                 _ => None,
             })
             .collect();
         let boxes: Vec<(&[Detection], Pose2)> = inputs
             .iter()
-            .filter_map(|(_, r)| match &r.content {
+            .filter_map(|(_, r)| match r.content.as_ref() {
                 Content::Boxes(b) => Some((b.as_slice(), rel(r))),
                 _ => None,
             })
             .collect();
         let clouds: Vec<(&PointCloud, Pose2, f64)> = inputs
             .iter()
-            .filter_map(|(_, r)| match &r.content {
+            .filter_map(|(_, r)| match r.content.as_ref() {
                 Content::Cloud(c) => Some((c, rel(r), self.sensor_height_m)),
                 _ => None,
             })

@@ -35,7 +35,8 @@ pub struct Received {
     pub sender_stamp_ns: u64,
     /// The pose the ego believes the sender had (its claim, through the ego's pose source).
     pub sender_pose: Pose2,
-    pub content: Content,
+    /// Shared: the latest broadcast of a neighbour may be fused into several ego frames.
+    pub content: Arc<Content>,
 }
 
 /// An ego frame waiting for its fusion deadline.

@@ -8,6 +8,22 @@ use crate::geometry::Pose2;
 use crate::perception::encoder::{CH_LOG_OBSTACLE, CH_OFFSET_X, CH_OFFSET_Y, CH_RAY_X, CH_RAY_Y};
 use crate::perception::grid::{BevGrid, BinaryMask, FeatureMap};
 
+/// `x.floor()` without a call into libm on CPUs without a rounding instruction: exact for finite
+/// `x` with `|x| < 2^52` (every cell coordinate); other values give NaN, which no bound accepts.
+#[inline]
+fn floor_cell(x: f64) -> f64 {
+    if x.abs() < 4_503_599_627_370_496.0 {
+        let t = x as i64 as f64;
+        if t > x {
+            t - 1.0
+        } else {
+            t
+        }
+    } else {
+        f64::NAN
+    }
+}
+
 /// Sender cell index for every ego cell (`None` outside the sender grid).
 fn source_cells(src: &BevGrid, dst: &BevGrid, src_in_dst: &Pose2) -> Vec<Option<usize>> {
     let (s, c) = src_in_dst.yaw_rad.sin_cos();
@@ -19,8 +35,8 @@ fn source_cells(src: &BevGrid, dst: &BevGrid, src_in_dst: &Pose2) -> Vec<Option<
         let dy = dst.y_min_m + (r as f64 + 0.5) * dst.cell_m - src_in_dst.y_m;
         for k in 0..cols {
             let dx = dst.x_min_m + (k as f64 + 0.5) * dst.cell_m - src_in_dst.x_m;
-            let sc = ((c * dx + s * dy - src.x_min_m) * inv).floor();
-            let sr = ((-s * dx + c * dy - src.y_min_m) * inv).floor();
+            let sc = floor_cell((c * dx + s * dy - src.x_min_m) * inv);
+            let sr = floor_cell((-s * dx + c * dy - src.y_min_m) * inv);
             let inside = sc >= 0.0 && sr >= 0.0 && sc < src_cols && sr < src_rows;
             out.push(inside.then(|| sr as usize * src_cols as usize + sc as usize));
         }
@@ -82,4 +98,21 @@ pub fn warp_mask(
         out.cells[i] = s.and_then(|s| mask.cells.get(s).copied()).unwrap_or(false);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::floor_cell;
+
+    #[test]
+    fn floor_cell_is_floor_on_cell_coordinates() {
+        for i in -200_000..200_000 {
+            let x = f64::from(i) * 0.013_7 + 0.000_1 * f64::from(i % 7);
+            assert_eq!(floor_cell(x).to_bits(), x.floor().to_bits(), "{x}");
+        }
+        for x in [0.0, -0.0, 1.0, -1.0, 255.999_999, -1e-300, 1e15, -1e15] {
+            assert_eq!(floor_cell(x), x.floor(), "{x}");
+        }
+        assert!(floor_cell(f64::NAN).is_nan() && floor_cell(f64::INFINITY).is_nan());
+    }
 }
