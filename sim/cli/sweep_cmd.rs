@@ -2,26 +2,30 @@
 
 use super::args::{PlotArgs, SweepArgs};
 use super::CliError;
+use rayon::prelude::*;
 use slammot::config::PlotSpec;
+use slammot::kernel::{SimDuration, SimTime};
 use slammot::local::{local_key_of, LocalProducts};
-use slammot::run::{run as run_scenario, run_with, RunOptions};
+use slammot::run::{run as run_scenario, RunOptions, SteppedRun};
 use slammot::scenario::{parse_scenario_with_overrides, Scenario};
-use slammot::sweep::{self, ExecOptions, Metrics, RunSpec, Runner};
+use slammot::sweep::{self, guarded, ExecOptions, Metrics, RunSpec, Runner};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::Mutex;
 
-type Shared = Arc<OnceLock<Result<Arc<LocalProducts>, String>>>;
+/// Simulated time the runs of a group advance together before the products behind them are
+/// dropped.
+const LOCKSTEP: SimDuration = SimDuration(1_000_000_000);
 
 /// Runs one sweep point: the scenario with the run's overrides, at the run's seed. With `reuse`,
-/// the runs of one local key (`slammot::local`) share their local products, built by whichever
-/// run of the group needs them first and dropped when the group is done.
+/// the runs of one local key (`slammot::local`) form a group that shares its local products:
+/// they advance in lockstep, one second of simulated time at a time, so every product is
+/// computed once, by whichever run needs it first, and dropped once every run has passed it.
 struct ScenarioRunner {
     source: String,
     file_name: String,
     reuse: bool,
-    shared: Mutex<BTreeMap<String, Shared>>,
-    /// Largest memory held by one group's products [bytes], for the summary line.
+    /// Largest memory held at once by a group's products [bytes], for the summary line.
     peak_retained_bytes: Mutex<usize>,
 }
 
@@ -31,32 +35,66 @@ impl ScenarioRunner {
             .map_err(|e| e.to_string())
     }
 
-    fn products(&self, key: &str, scn: &Scenario, seed: u64) -> Result<Arc<LocalProducts>, String> {
-        let cell: Shared = {
-            let mut map = self.shared.lock().unwrap_or_else(|e| e.into_inner());
-            map.entry(key.to_string()).or_default().clone()
+    fn options(spec: &RunSpec, dir: &Path) -> RunOptions {
+        RunOptions {
+            seed: Some(spec.seed),
+            out_dir: Some(dir.to_path_buf()),
+            ..RunOptions::default()
+        }
+    }
+
+    /// The runs of one local key in lockstep over shared products.
+    fn lockstep(&self, runs: &[(&RunSpec, PathBuf)]) -> Vec<Result<Metrics, String>> {
+        let scenarios: Vec<Result<Scenario, String>> =
+            runs.iter().map(|(s, _)| self.scenario(s)).collect();
+        let Some((first, spec)) = scenarios
+            .iter()
+            .zip(runs)
+            .find_map(|(s, (spec, _))| s.as_ref().ok().map(|s| (s, spec)))
+        else {
+            return scenarios.into_iter().map(|s| s.map(|_| Metrics::new())).collect();
         };
-        cell.get_or_init(|| {
-            LocalProducts::new(scn, seed, true).map(Arc::new).map_err(|e| e.to_string())
-        })
-        .clone()
+        let local = match LocalProducts::new(first, spec.seed, true) {
+            Ok(l) => l,
+            Err(e) => return runs.iter().map(|_| Err(e.to_string())).collect(),
+        };
+        let mut states: Vec<Result<SteppedRun<'_>, String>> = scenarios
+            .iter()
+            .zip(runs)
+            .map(|(scn, (spec, dir))| {
+                let scn = scn.as_ref().map_err(Clone::clone)?;
+                guarded(|| {
+                    SteppedRun::start(scn, &Self::options(spec, dir), &local)
+                        .map_err(|e| e.to_string())
+                })
+            })
+            .collect();
+        let end = states.iter().filter_map(|r| r.as_ref().ok()).map(SteppedRun::end).max();
+        let mut t = SimTime::ZERO;
+        while let Some(end) = end.filter(|e| t < *e) {
+            t = (t + LOCKSTEP).min(end);
+            states.par_iter_mut().for_each(|r| {
+                if let Ok(run) = r {
+                    if let Err(e) = guarded(|| run.advance_until(t).map_err(|e| e.to_string())) {
+                        *r = Err(e);
+                    }
+                }
+            });
+            let mut peak = self.peak_retained_bytes.lock().unwrap_or_else(|e| e.into_inner());
+            *peak = (*peak).max(local.retained_bytes());
+            local.evict_before(t.0.saturating_sub(LOCKSTEP.0));
+        }
+        states
+            .into_par_iter()
+            .map(|r| guarded(|| Ok(r?.finish().map_err(|e| e.to_string())?.metrics)))
+            .collect()
     }
 }
 
 impl Runner for ScenarioRunner {
     fn run(&self, spec: &RunSpec, run_dir: &Path) -> Result<Metrics, String> {
         let scn = self.scenario(spec)?;
-        let opts = RunOptions {
-            seed: Some(spec.seed),
-            out_dir: Some(run_dir.to_path_buf()),
-            ..RunOptions::default()
-        };
-        let outcome = if self.reuse {
-            let key = local_key_of(&scn, spec.seed);
-            run_with(&scn, &opts, &*self.products(&key, &scn, spec.seed)?)
-        } else {
-            run_scenario(&scn, &opts)
-        };
+        let outcome = run_scenario(&scn, &Self::options(spec, run_dir));
         Ok(outcome.map_err(|e| e.to_string())?.metrics)
     }
 
@@ -68,11 +106,11 @@ impl Runner for ScenarioRunner {
         self.scenario(spec).ok().map(|scn| local_key_of(&scn, spec.seed))
     }
 
-    fn group_done(&self, key: &str) {
-        let cell = self.shared.lock().unwrap_or_else(|e| e.into_inner()).remove(key);
-        if let Some(Ok(p)) = cell.as_deref().and_then(|c| c.get()) {
-            let mut peak = self.peak_retained_bytes.lock().unwrap_or_else(|e| e.into_inner());
-            *peak = (*peak).max(p.retained_bytes());
+    fn run_group(&self, runs: &[(&RunSpec, PathBuf)]) -> Vec<Result<Metrics, String>> {
+        if self.reuse && runs.len() > 1 {
+            self.lockstep(runs)
+        } else {
+            runs.par_iter().map(|(spec, dir)| guarded(|| self.run(spec, dir))).collect()
         }
     }
 }
@@ -114,7 +152,6 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
         source,
         file_name,
         reuse: !a.no_reuse,
-        shared: Mutex::new(BTreeMap::new()),
         peak_retained_bytes: Mutex::new(0),
     };
     let summary =
@@ -131,7 +168,7 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
     let peak = *runner.peak_retained_bytes.lock().unwrap_or_else(|e| e.into_inner());
     if runner.reuse && summary.executed > 0 {
         println!(
-            "local products: shared per seed and scene, largest group held {:.1} MiB",
+            "local products: shared per seed and scene, at most {:.1} MiB held at once",
             peak as f64 / (1024.0 * 1024.0)
         );
     }

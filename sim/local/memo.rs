@@ -88,6 +88,15 @@ impl SweepMemo {
         Some(product)
     }
 
+    /// Drops the sweeps that start before `before_ns` (no run will ask for them again: every
+    /// run of the key has passed that time). The streams stay where they are.
+    pub fn evict_before(&self, before_ns: u64) {
+        for p in &self.producers {
+            let mut p = p.lock().unwrap_or_else(|e| e.into_inner());
+            p.sweeps.retain(|(stamp, _)| *stamp >= before_ns);
+        }
+    }
+
     pub fn retained_bytes(&self) -> usize {
         self.producers
             .iter()
@@ -129,6 +138,13 @@ impl FrontEndMemo {
             cells.entry((cav, stamp_ns)).or_default().clone()
         };
         cell.get_or_init(|| Arc::new(compute())).clone()
+    }
+
+    /// Drops the front ends of sweeps that start before `before_ns` (one asked for again would be
+    /// recomputed, identically).
+    pub fn evict_before(&self, before_ns: u64) {
+        let mut cells = self.cells.lock().unwrap_or_else(|e| e.into_inner());
+        cells.retain(|(_, stamp), _| *stamp >= before_ns);
     }
 
     pub fn retained_bytes(&self) -> usize {

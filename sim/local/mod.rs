@@ -57,6 +57,12 @@ impl LocalProducts {
         Ok(Self { seed, world, index, sweeps, front_ends: Arc::new(FrontEndMemo::new(retain)) })
     }
 
+    /// Drops the products of sweeps that start before `before_ns`.
+    pub fn evict_before(&self, before_ns: u64) {
+        self.sweeps.evict_before(before_ns);
+        self.front_ends.evict_before(before_ns);
+    }
+
     /// Bytes held by the memoized products (clouds and front ends).
     pub fn retained_bytes(&self) -> usize {
         self.sweeps.retained_bytes() + self.front_ends.retained_bytes()

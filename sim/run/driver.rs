@@ -76,26 +76,95 @@ pub fn run_with(
     opts: &RunOptions,
     local: &LocalProducts,
 ) -> Result<RunOutcome, RunError> {
-    let seed = opts.seed.unwrap_or(scn.scenario.seed);
-    if local.seed != seed {
-        return Err(RunError::LocalSeed { built: local.seed, run: seed });
+    let mut r = SteppedRun::start(scn, opts, local)?;
+    r.advance_until(r.end())?;
+    r.finish()
+}
+
+/// A run advanced in steps of simulated time, so that the runs sharing local products can move
+/// in lockstep and the products behind all of them be dropped. Stepping changes nothing: the
+/// events are processed in the same order as by [`run`].
+pub struct SteppedRun<'a> {
+    sim: Sim<'a>,
+    queue: EventQueue<Event>,
+    seed: u64,
+    out_dir: Option<PathBuf>,
+    progress: Option<ProgressFn>,
+    told_ms: u64,
+}
+
+impl<'a> SteppedRun<'a> {
+    /// Builds the run and schedules its first events.
+    pub fn start(
+        scn: &'a Scenario,
+        opts: &RunOptions,
+        local: &'a LocalProducts,
+    ) -> Result<Self, RunError> {
+        let seed = opts.seed.unwrap_or(scn.scenario.seed);
+        if local.seed != seed {
+            return Err(RunError::LocalSeed { built: local.seed, run: seed });
+        }
+        let sim = Sim::new(scn, local, seed, opts)?;
+        let mut queue = EventQueue::new();
+        sim.schedule_initial(&mut queue, &RngStreams::new(seed));
+        let (out_dir, progress) = (opts.out_dir.clone(), opts.progress.clone());
+        Ok(Self { sim, queue, seed, out_dir, progress, told_ms: u64::MAX })
     }
-    let mut sim = Sim::new(scn, local, seed, opts)?;
-    sim.run_loop(&RngStreams::new(seed), opts.progress.as_ref())?;
-    let metrics = sim.metrics();
-    if let Some(dir) = &opts.out_dir {
-        sim.write_outputs(dir, seed, &metrics)?;
+
+    /// The end of the run.
+    pub fn end(&self) -> SimTime {
+        self.sim.end
     }
-    for sink in std::mem::take(&mut sim.sinks) {
-        sink.finish()?;
+
+    /// Processes every event up to `limit` (and the run's end).
+    pub fn advance_until(&mut self, limit: SimTime) -> Result<(), RunError> {
+        let limit = limit.min(self.sim.end);
+        let total_ms = self.sim.end.0 / 1_000_000;
+        let sim = &mut self.sim;
+        loop {
+            if let Some(err) = sim.failure.take() {
+                return Err(err);
+            }
+            let tk = self.queue.peek_time().filter(|t| *t <= limit);
+            let tm = sim.medium.next_wakeup_ns().map(SimTime).filter(|t| *t <= limit);
+            match (tk, tm) {
+                (None, None) => break,
+                (_, Some(m)) if tk.is_none_or(|k| m <= k) => sim.advance_medium(m, &mut self.queue),
+                _ => {
+                    let Some(ev) = self.queue.pop() else { break };
+                    let done_ms = ev.time.0 / 1_000_000;
+                    if let Some(tell) =
+                        self.progress.as_ref().filter(|_| done_ms / 100 != self.told_ms / 100)
+                    {
+                        self.told_ms = done_ms;
+                        tell(done_ms, total_ms);
+                    }
+                    sim.log.record(ev.time, ev.seq, ev.payload.to_string());
+                    sim.handle(&ev.payload, &mut Context::new(ev.time, &mut self.queue));
+                }
+            }
+        }
+        sim.failure.take().map_or(Ok(()), Err)
     }
-    Ok(RunOutcome {
-        seed,
-        events: sim.log.count(),
-        event_digest: sim.log.digest_hex(),
-        records: sim.log.records().map(<[EventRecord]>::to_vec),
-        metrics,
-    })
+
+    /// Metrics, output folder and sinks of the finished run.
+    pub fn finish(mut self) -> Result<RunOutcome, RunError> {
+        let sim = &mut self.sim;
+        let metrics = sim.metrics();
+        if let Some(dir) = &self.out_dir {
+            sim.write_outputs(dir, self.seed, &metrics)?;
+        }
+        for sink in std::mem::take(&mut sim.sinks) {
+            sink.finish()?;
+        }
+        Ok(RunOutcome {
+            seed: self.seed,
+            events: sim.log.count(),
+            event_digest: sim.log.digest_hex(),
+            records: sim.log.records().map(<[EventRecord]>::to_vec),
+            metrics,
+        })
+    }
 }
 
 pub(super) struct Sim<'a> {
@@ -213,40 +282,6 @@ impl<'a> Sim<'a> {
             }
         }
         queue.schedule(SimTime::ZERO, Event::GroundTruth);
-    }
-
-    /// Processes events until the end time; every kernel event goes to [`Handler::handle`].
-    fn run_loop(
-        &mut self,
-        streams: &RngStreams,
-        progress: Option<&ProgressFn>,
-    ) -> Result<(), RunError> {
-        let mut queue = EventQueue::new();
-        self.schedule_initial(&mut queue, streams);
-        let total_ms = self.end.0 / 1_000_000;
-        let mut told_ms = u64::MAX;
-        loop {
-            if let Some(err) = self.failure.take() {
-                return Err(err);
-            }
-            let tk = queue.peek_time().filter(|t| *t <= self.end);
-            let tm = self.medium.next_wakeup_ns().map(SimTime).filter(|t| *t <= self.end);
-            match (tk, tm) {
-                (None, None) => break,
-                (_, Some(m)) if tk.is_none_or(|k| m <= k) => self.advance_medium(m, &mut queue),
-                _ => {
-                    let Some(ev) = queue.pop() else { break };
-                    let done_ms = ev.time.0 / 1_000_000;
-                    if let Some(tell) = progress.filter(|_| done_ms / 100 != told_ms / 100) {
-                        told_ms = done_ms;
-                        tell(done_ms, total_ms);
-                    }
-                    self.log.record(ev.time, ev.seq, ev.payload.to_string());
-                    self.handle(&ev.payload, &mut Context::new(ev.time, &mut queue));
-                }
-            }
-        }
-        self.failure.take().map_or(Ok(()), Err)
     }
 
     fn advance_medium(&mut self, until: SimTime, queue: &mut EventQueue<Event>) {

@@ -36,5 +36,5 @@ mod sensing;
 pub mod sinks;
 mod tallies;
 
-pub use driver::{run, run_with, ProgressFn, RunError, RunOptions, RunOutcome};
+pub use driver::{run, run_with, ProgressFn, RunError, RunOptions, RunOutcome, SteppedRun};
 pub use events::Event;

@@ -30,7 +30,7 @@ pub struct SweepEvent<'a> {
 }
 
 /// Receives the run's events for an output. Errors stop the run (outputs already written stay).
-pub trait Sink {
+pub trait Sink: Send {
     fn sweep(&mut self, _e: &SweepEvent<'_>) -> Result<(), RunError> {
         Ok(())
     }

@@ -23,8 +23,9 @@ use crate::Pose2;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-/// One pluggable source of believed poses.
-pub trait PoseSource {
+/// One pluggable source of believed poses (`Send`: the runs of a sweep advance on several
+/// threads).
+pub trait PoseSource: Send {
     fn name(&self) -> &'static str;
     /// The pose the vehicle believes it had at its frame `stamp_ns`. `reference` is the reference
     /// localization at that instant (exact, as an RTK-INS would give it): the input of the

@@ -18,7 +18,7 @@ pub struct FrontEnd {
 }
 
 /// One pluggable BEV detector.
-pub trait BevDetector {
+pub trait BevDetector: Send + Sync {
     fn name(&self) -> &'static str;
     /// Encode the sweep and derive C, D, N and the single-vehicle boxes.
     fn front_end(&self, cloud: &PointCloud) -> FrontEnd;

@@ -2,11 +2,11 @@
 //!
 //! ```text
 //! plan --shard filter--> selected runs --result.json matches?--> skipped
-//!                                      \--otherwise--> todo --rayon pool (jobs)--> runner.run
-//!                                                        each: clean runs/<id>/, run, catch
-//!                                                        panic, write result.json atomically
-//!                                                        one group of runs at a time (runs
-//!                                                        sharing the runner's group key)
+//!                                      \--otherwise--> todo, by the runner's group key
+//!                                                        one group at a time: clean runs/<id>/,
+//!                                                        runner.run_group in the rayon pool
+//!                                                        (jobs), catch panics, write each
+//!                                                        result.json atomically
 //! all selected result.json (re-read, index order) --> results.csv
 //! ```
 //!
@@ -45,28 +45,40 @@ pub trait Runner: Sync {
 
     /// Runs with the same key share what the runner computes once for them (the simulator's
     /// local products). The engine runs one group at a time, in the order of the group's first
-    /// run, its runs in parallel; `None` (the default) puts a run in a group of its own.
+    /// run; `None` (the default): the run shares nothing (all such runs form one group).
     fn group_key(&self, _spec: &RunSpec) -> Option<String> {
         None
     }
 
     /// Every run of group `key` has finished: the runner may drop what it kept for it.
     fn group_done(&self, _key: &str) {}
+
+    /// Runs the runs of one group (each with its empty folder), in the engine's thread pool;
+    /// results in the order of `runs`. The default runs them in parallel with [`Runner::run`].
+    /// A runner may instead move them in lockstep (the simulator does, so that what the runs
+    /// share can be dropped behind them); each result must still equal what `run` gives.
+    fn run_group(&self, runs: &[(&RunSpec, PathBuf)]) -> Vec<Result<Metrics, String>> {
+        runs.par_iter().map(|(spec, dir)| guarded(|| self.run(spec, dir))).collect()
+    }
 }
 
-/// The runs of `todo` by group key, in order of each group's first run.
+/// `f()`, with a panic turned into an error naming it.
+pub fn guarded<T>(f: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|payload| Err(panic_text(payload.as_ref())))
+}
+
+/// The runs of `todo` by group key, in order of each group's first run; the runs without a key
+/// form one group (they share nothing, and run in parallel).
 fn groups<'a>(
     runner: &dyn Runner,
     todo: &[&'a RunSpec],
 ) -> Vec<(Option<String>, Vec<&'a RunSpec>)> {
     let mut out: Vec<(Option<String>, Vec<&RunSpec>)> = Vec::new();
     for spec in todo {
-        match runner.group_key(spec) {
-            Some(k) => match out.iter_mut().find(|(g, _)| g.as_deref() == Some(k.as_str())) {
-                Some((_, runs)) => runs.push(spec),
-                None => out.push((Some(k), vec![spec])),
-            },
-            None => out.push((None, vec![spec])),
+        let key = runner.group_key(spec);
+        match out.iter_mut().find(|(g, _)| *g == key) {
+            Some((_, runs)) => runs.push(spec),
+            None => out.push((key, vec![spec])),
         }
     }
     out
@@ -134,21 +146,24 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
-/// Runs one spec in a clean folder and records its outcome atomically.
-fn run_one(
-    plan: &SweepPlan,
-    spec: &RunSpec,
-    runner: &dyn Runner,
-    out: &Path,
-) -> Result<RunStatus, SweepError> {
+/// A clean, empty folder for `spec` (leftovers of an interrupted attempt removed, so outputs
+/// are deterministic).
+fn clean_dir(spec: &RunSpec, out: &Path) -> Result<PathBuf, SweepError> {
     let dir = run_dir(out, &spec.run_id);
     if dir.exists() {
-        // Leftovers of an interrupted attempt: start clean so outputs are deterministic.
         fs::remove_dir_all(&dir).map_err(|e| SweepError::io(&dir, e))?;
     }
     fs::create_dir_all(&dir).map_err(|e| SweepError::io(&dir, e))?;
-    let outcome = catch_unwind(AssertUnwindSafe(|| runner.run(spec, &dir)))
-        .unwrap_or_else(|payload| Err(panic_text(payload.as_ref())));
+    Ok(dir)
+}
+
+/// Records the outcome of `spec` atomically.
+fn record(
+    plan: &SweepPlan,
+    spec: &RunSpec,
+    dir: &Path,
+    outcome: Result<Metrics, String>,
+) -> Result<RunStatus, SweepError> {
     let record = RunRecord::new(plan, spec, outcome);
     write_json(&dir.join(RESULT_FILE), &record)?;
     Ok(record.status)
@@ -203,25 +218,45 @@ pub fn execute(
     let pool = thread_pool(jobs)?;
     let mut outcomes: Vec<Option<Result<RunStatus, SweepError>>> = Vec::new();
     for (key, runs) in groups(runner, &todo) {
-        outcomes.extend(pool.install(|| {
-            runs.par_iter()
-                .map(|spec| {
-                    if is_cancelled(opts) {
-                        return None;
-                    }
-                    let result = run_one(plan, spec, runner, out);
-                    if matches!(result, Ok(RunStatus::Failed)) {
-                        let f = failed_now.fetch_add(1, Ordering::SeqCst) + 1;
-                        bar.set_message(progress::message(skipped, f));
-                    }
-                    bar.inc(1);
-                    Some(result)
-                })
-                .collect::<Vec<_>>()
-        }));
-        if let Some(k) = key {
-            runner.group_done(&k);
+        if is_cancelled(opts) {
+            break;
         }
+        let count = |status: &Result<RunStatus, SweepError>| {
+            if matches!(status, Ok(RunStatus::Failed)) {
+                let f = failed_now.fetch_add(1, Ordering::SeqCst) + 1;
+                bar.set_message(progress::message(skipped, f));
+            }
+            bar.inc(1);
+        };
+        let Some(key) = key else {
+            // Runs that share nothing: each on its own, cancellable between runs.
+            outcomes.extend(pool.install(|| {
+                runs.par_iter()
+                    .map(|spec| {
+                        if is_cancelled(opts) {
+                            return None;
+                        }
+                        let status = clean_dir(spec, out).and_then(|dir| {
+                            record(plan, spec, &dir, guarded(|| runner.run(spec, &dir)))
+                        });
+                        count(&status);
+                        Some(status)
+                    })
+                    .collect::<Vec<_>>()
+            }));
+            continue;
+        };
+        let mut dirs = Vec::with_capacity(runs.len());
+        for spec in &runs {
+            dirs.push((*spec, clean_dir(spec, out)?));
+        }
+        let results = pool.install(|| runner.run_group(&dirs));
+        for ((spec, dir), result) in dirs.iter().zip(results) {
+            let status = record(plan, spec, dir, result);
+            count(&status);
+            outcomes.push(Some(status));
+        }
+        runner.group_done(&key);
     }
     bar.finish_and_clear();
     let mut executed = 0;

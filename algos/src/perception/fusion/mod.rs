@@ -29,7 +29,7 @@ use crate::perception::encoder::CH_LOG_COUNT;
 use crate::perception::grid::FeatureMap;
 
 /// One pluggable fusion stage: maps already in the ego grid, the ego's first.
-pub trait FeatureFusion {
+pub trait FeatureFusion: Send {
     fn name(&self) -> &'static str;
     fn fuse(&self, maps: &[FeatureMap]) -> FeatureMap;
 }

@@ -116,8 +116,8 @@ pub struct NeighbourView<'a> {
     pub ego_request: Option<&'a [f32]>,
 }
 
-/// One pluggable selection policy.
-pub trait SelectionPolicy {
+/// One pluggable selection policy (`Send`: the runs of a sweep advance on several threads).
+pub trait SelectionPolicy: Send {
     fn name(&self) -> &'static str;
     /// The first round (ego request, neighbour reply) the policy needs.
     fn handshake(&self) -> Handshake;
