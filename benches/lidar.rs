@@ -7,8 +7,8 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use slammot::kernel::SimTime;
-use slammot::scene::{DynamicBox, Shape, StaticKind, StaticObject, StaticScene};
 use slammot::sensors::{Lidar, LidarParams, LidarSweep, StaticIndex, SweepContext};
+use slammot::world::scene::{DynamicBox, Shape, StaticKind, StaticObject, StaticScene};
 use slammot_algos::{Box3, OrientedBox, Pose2, Pose3};
 use std::f64::consts::{FRAC_PI_2, TAU};
 

@@ -9,7 +9,6 @@ pub mod provenance;
 pub mod record;
 pub mod run;
 pub mod scenario;
-pub mod scene;
 pub mod sensors;
 pub mod sweep;
 pub mod vehicle;

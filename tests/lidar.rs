@@ -3,11 +3,11 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use slammot::kernel::SimTime;
-use slammot::scene::{DynamicBox, PointLabel, Shape, StaticKind, StaticObject, StaticScene};
 use slammot::sensors::{
     vehicles_on_segment, Gnss, GnssParams, KinematicTruth, Lidar, LidarParams, LidarSweep,
-    Odometry, OdometryParams, StaticIndex, SweepContext,
+    StaticIndex, SweepContext, WheelOdometry, WheelOdometryParams,
 };
+use slammot::world::scene::{DynamicBox, PointLabel, Shape, StaticKind, StaticObject, StaticScene};
 use slammot_algos::{Box3, LidarPoint, OrientedBox, Pose2, Pose3};
 
 const SENSOR_Z: f64 = 1.9;
@@ -450,12 +450,12 @@ fn gnss_noise_and_degradation_near_buildings() {
 
 #[test]
 fn odometry_bias_and_noise_statistics() {
-    let p = OdometryParams::default();
+    let p = WheelOdometryParams::default();
     let truth = KinematicTruth { pose: Pose2::IDENTITY, speed_mps: 10.0, yaw_rate_rps: 0.1 };
     let mut bias_sq = 0.0;
     let seeds = 2000u64;
     for seed in 0..seeds {
-        let odo = Odometry::new(p.clone(), &mut ChaCha8Rng::seed_from_u64(seed))
+        let odo = WheelOdometry::new(p.clone(), &mut ChaCha8Rng::seed_from_u64(seed))
             .unwrap_or_else(|e| panic!("{e}"));
         bias_sq += odo.bias_rps().powi(2);
     }
@@ -464,7 +464,7 @@ fn odometry_bias_and_noise_statistics() {
     assert!((bias_std / p.yaw_rate_bias_sigma_rps - 1.0).abs() < 0.07, "bias std {bias_std}");
     for seed in [11u64, 12, 13] {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let odo = Odometry::new(p.clone(), &mut rng).unwrap_or_else(|e| panic!("{e}"));
+        let odo = WheelOdometry::new(p.clone(), &mut rng).unwrap_or_else(|e| panic!("{e}"));
         let n = 10_000;
         let samples: Vec<_> =
             (0..n).map(|k| odo.sample(SimTime(k * 10_000_000), &truth, &mut rng)).collect();

@@ -5,7 +5,7 @@
 use base64::Engine;
 use serde_json::Value;
 use slammot::record::{LinkViz, RecordSummary, Recorder};
-use slammot::scene::{Shape, StaticKind, StaticObject, StaticScene};
+use slammot::world::scene::{Shape, StaticKind, StaticObject, StaticScene};
 use slammot_algos::{Box3, LidarPoint, OrientedBox, PointCloud, Pose2, Pose3};
 use std::collections::BTreeMap;
 use std::io::Cursor;

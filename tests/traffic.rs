@@ -278,7 +278,7 @@ fn dist_to_polygon(p: [f64; 2], poly: &[[f64; 2]]) -> f64 {
 
 #[test]
 fn bundled_static_objects_stay_off_the_lanes() {
-    use slammot::scene::Shape;
+    use slammot::world::scene::Shape;
     // Half the widest vehicle (truck, 2.5 m) plus 0.3 m.
     let clear_m = 1.55;
     for path in BUNDLED {

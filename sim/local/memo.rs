@@ -3,8 +3,8 @@
 //! depend on which run asked first.
 
 use crate::kernel::{RngStreams, StreamRng};
-use crate::scene::PointLabel;
 use crate::sensors::{LidarSweep, SweepStats};
+use crate::world::scene::PointLabel;
 use slammot_algos::perception::FrontEnd;
 use slammot_algos::PointCloud;
 use std::collections::BTreeMap;

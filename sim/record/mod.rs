@@ -193,7 +193,7 @@ impl<W: Write + Seek> Recorder<W> {
     pub fn static_scene(
         &mut self,
         t_ns: u64,
-        scene: &crate::scene::StaticScene,
+        scene: &crate::world::scene::StaticScene,
         lanes: &[Vec<[f64; 2]>],
     ) -> Result<(), RecordError> {
         let entities = static_viz::static_entities(t_ns, scene, lanes, &self.params);

@@ -8,7 +8,7 @@ use super::foxglove::{
 };
 use super::mesh::prism_triangles;
 use super::params::RecordParams;
-use crate::scene::{Shape, StaticKind, StaticObject, StaticScene};
+use crate::world::scene::{Shape, StaticKind, StaticObject, StaticScene};
 
 /// The frame every scene entity is drawn in.
 pub const WORLD_FRAME: &str = "world";

@@ -2,7 +2,7 @@
 //! checked, channels keep one schema, sequence numbers count per channel.
 
 use super::*;
-use crate::scene::{Shape, StaticKind, StaticObject, StaticScene};
+use crate::world::scene::{Shape, StaticKind, StaticObject, StaticScene};
 use serde_json::Value;
 use slammot_algos::{Box3, LidarPoint, OrientedBox, Pose2, Pose3};
 use std::io::Cursor;

@@ -14,7 +14,7 @@ use crate::kernel::{
 };
 use crate::local::LocalProducts;
 use crate::scenario::Scenario;
-use crate::sensors::{Gnss, Lidar, Odometry, StaticIndex};
+use crate::sensors::{Gnss, Lidar, StaticIndex, WheelOdometry};
 use crate::sweep::Metrics;
 use crate::vehicle::{build_stacks, CavSpec, VehicleStack};
 use crate::world::World;
@@ -178,7 +178,7 @@ pub(super) struct Sim<'a> {
     pub cavs: Vec<CavState>,
     pub lidar: Lidar,
     pub gnss: Gnss,
-    pub odometry: Vec<Odometry>,
+    pub odometry: Vec<WheelOdometry>,
     /// One algorithm stack per CAV, in CAV order.
     pub stacks: Vec<VehicleStack>,
     pub eval: Evaluation,
@@ -214,7 +214,7 @@ impl<'a> Sim<'a> {
             .collect();
         let odometry = cavs
             .iter_mut()
-            .map(|c| Odometry::new(scn.sensors.odometry.clone(), &mut c.odom_rng))
+            .map(|c| WheelOdometry::new(scn.sensors.odometry.clone(), &mut c.odom_rng))
             .collect::<Result<Vec<_>, _>>()
             .map_err(sensor_err)?;
         let specs: Vec<CavSpec> = cav_ids
@@ -276,7 +276,7 @@ impl<'a> Sim<'a> {
             let mut phase = |hz: f64| SimTime(phase_rng.gen_range(0..Self::period(hz).0.max(1)));
             queue.schedule(phase(p.lidar.frame_rate_hz), Event::LidarSweep { cav });
             queue.schedule(phase(p.gnss.rate_hz), Event::Gnss { cav });
-            queue.schedule(phase(p.odometry.rate_hz), Event::Odometry { cav });
+            queue.schedule(phase(p.odometry.rate_hz), Event::WheelOdometry { cav });
             if self.scn.messages.beacons {
                 queue.schedule(phase(self.scn.messages.beacon_rate_hz), Event::Beacon { cav });
             }
@@ -363,7 +363,7 @@ impl Handler<Event> for Sim<'_> {
                 self.on_gnss(ctx, now, cav);
                 Ok(())
             }
-            Event::Odometry { cav } => {
+            Event::WheelOdometry { cav } => {
                 self.on_odometry(ctx, now, cav);
                 Ok(())
             }

@@ -12,7 +12,7 @@ pub enum Event {
     /// A GNSS fix of CAV `cav`.
     Gnss { cav: usize },
     /// A wheel-odometry / IMU sample of CAV `cav`.
-    Odometry { cav: usize },
+    WheelOdometry { cav: usize },
     /// CAV `cav` broadcasts a beacon.
     Beacon { cav: usize },
     /// The raw-sharing workload of CAV `cav` hands the sweep started at `sweep_ns` to the radio
@@ -29,7 +29,7 @@ impl fmt::Display for Event {
         match self {
             Event::LidarSweep { cav } => write!(f, "lidar cav{cav}"),
             Event::Gnss { cav } => write!(f, "gnss cav{cav}"),
-            Event::Odometry { cav } => write!(f, "odometry cav{cav}"),
+            Event::WheelOdometry { cav } => write!(f, "odometry cav{cav}"),
             Event::Beacon { cav } => write!(f, "beacon cav{cav}"),
             Event::RawShareReady { cav, sweep_ns } => {
                 write!(f, "raw-share cav{cav} sweep={sweep_ns}")

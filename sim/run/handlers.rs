@@ -144,14 +144,14 @@ impl Sim<'_> {
     }
 
     pub fn on_odometry(&mut self, ctx: &mut Ctx<'_>, now: SimTime, cav: usize) {
-        ctx.schedule_at(now + self.odometry[cav].period(), Event::Odometry { cav });
+        ctx.schedule_at(now + self.odometry[cav].period(), Event::WheelOdometry { cav });
         let v = self.cavs[cav].vehicle;
         let Some(s) = self.world.state(v, now) else { return };
         let truth =
             KinematicTruth { pose: s.pose, speed_mps: s.speed_mps, yaw_rate_rps: s.yaw_rate_rps };
         let sample = self.odometry[cav].sample(now, &truth, &mut self.cavs[cav].odom_rng);
         self.sensor_log.odometry(cav, &truth, &sample);
-        let out = self.stacks[cav].on_sensor(SensorInput::Odometry(sample));
+        let out = self.stacks[cav].on_sensor(SensorInput::WheelOdometry(sample));
         self.carry_out(ctx, cav, out);
     }
 

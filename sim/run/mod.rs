@@ -5,7 +5,7 @@
 //!  Scenario --> World (precomputed traffic) --> StaticIndex (ray casting, radio obstruction)
 //!     |                                              |
 //!     |   kernel queue (time, seq)          Medium (own kernel queue, co-simulated)
-//!     |     LidarSweep / Gnss / Odometry  --> VehicleStack of the CAV (sim/vehicle)
+//!     |     LidarSweep / Gnss / WheelOdometry  --> VehicleStack of the CAV (sim/vehicle)
 //!     |     Stack timers                  <--   messages, timers, estimates (dispatch.rs)
 //!     |     Beacon / RawShareReady  -----> send(bytes) --> frames --> Delivered / Dropped
 //!     |     GroundTruth                           ^                          |

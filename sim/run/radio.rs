@@ -2,8 +2,8 @@
 //! what lies on the line between two antennas (a building: NLOS; a vehicle: NLOSv).
 
 use crate::kernel::SimTime;
-use crate::scene::DynamicBox;
 use crate::sensors::{vehicles_on_segment, StaticIndex};
+use crate::world::scene::DynamicBox;
 use crate::world::World;
 use slammot_channel::{Geometry, NodeId, Obstruction};
 use std::cell::RefCell;

@@ -1,8 +1,8 @@
 //! What a CAV's LiDAR sees of the world during a sweep.
 
 use crate::kernel::SimTime;
-use crate::scene::DynamicBox;
 use crate::sensors::SweepContext;
+use crate::world::scene::DynamicBox;
 use crate::world::World;
 use slammot_algos::{Pose2, Pose3};
 

@@ -4,7 +4,7 @@
 use crate::kernel::SimTime;
 use crate::local::SweepProduct;
 use crate::record::Recorder;
-use crate::sensors::{GnssFix, KinematicTruth, OdometrySample};
+use crate::sensors::{GnssFix, KinematicTruth, WheelOdometrySample};
 use crate::world::World;
 use slammot_algos::Pose2;
 use std::collections::BTreeMap;
@@ -69,7 +69,7 @@ impl SensorLog {
         self.gnss_count[cav] += 1;
     }
 
-    pub fn odometry(&mut self, cav: usize, truth: &KinematicTruth, s: &OdometrySample) {
+    pub fn odometry(&mut self, cav: usize, truth: &KinematicTruth, s: &WheelOdometrySample) {
         self.grow(cav);
         self.odom_speed_abs_err[cav] += (s.speed_mps - truth.speed_mps).abs();
         self.odom_count[cav] += 1;

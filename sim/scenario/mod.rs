@@ -12,18 +12,18 @@
 //! `[channel]`, `[perception]`, `[slam]`, `[sweep]` and `[output]` are passed through as raw
 //! tables for their consumers to validate. The schema is documented in `scenarios/README.md`.
 
-mod checks;
-mod cross_check;
 mod error;
 pub mod lane;
 mod locate;
 mod overrides;
 mod polygon;
+mod problems;
 mod raw;
 mod raw_sensors;
 mod types;
 mod validate;
 mod validate_world;
+mod vehicle_names;
 
 pub use error::{Issue, ScenarioError};
 pub use locate::line_col;
@@ -92,10 +92,10 @@ pub fn parse_scenario_with_overrides(
         overrides::apply_all(src, overrides)
             .map_err(|(key, message)| ScenarioError::Invalid(vec![issue(key, message, true)]))?
     };
-    let mut checks = checks::Checks::default();
+    let mut checks = problems::Checks::default();
     let scenario = validate::scenario(&mut checks, &raw, file_name);
     if checks.problems.is_empty() {
-        checks.problems.extend(cross_check::cross_check(&scenario));
+        checks.problems.extend(vehicle_names::check_vehicle_names(&scenario));
     }
     if checks.problems.is_empty() {
         return Ok(scenario);

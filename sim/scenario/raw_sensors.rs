@@ -1,7 +1,7 @@
 //! Raw mirrors of the sensor parameter structs of `crate::sensors` (same keys, defaults taken
 //! from their `Default` impls), so that the sensor contract needs no serde attributes.
 
-use crate::sensors::{GnssParams, LidarParams, OdometryParams};
+use crate::sensors::{GnssParams, LidarParams, WheelOdometryParams};
 use serde::Deserialize;
 
 /// `[sensors]`.
@@ -81,7 +81,7 @@ pub struct RawOdometry {
 
 impl Default for RawOdometry {
     fn default() -> Self {
-        let d = OdometryParams::default();
+        let d = WheelOdometryParams::default();
         Self {
             rate_hz: d.rate_hz,
             speed_noise_frac: d.speed_noise_frac,

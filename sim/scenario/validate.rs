@@ -1,11 +1,11 @@
 //! Raw to typed: `[scenario]`, `[traffic]` and `[sensors]`; `[world]` is in `validate_world`.
 
-use super::checks::Checks;
 use super::lane::LaneGeom;
+use super::problems::Checks;
 use super::raw::*;
 use super::raw_sensors::RawSensors;
 use super::types::*;
-use crate::sensors::{GnssParams, LidarParams, OdometryParams, SensorParams};
+use crate::sensors::{GnssParams, LidarParams, SensorParams, WheelOdometryParams};
 
 /// End of one lane and start of the next must be this close to connect [m], [deg].
 pub const CONNECT_TOL_M: f64 = 0.5;
@@ -283,7 +283,7 @@ fn sensors(c: &mut Checks, s: &RawSensors) -> SensorParams {
             degraded_factor: g.degraded_factor,
             degraded_within_m: g.degraded_within_m,
         },
-        odometry: OdometryParams {
+        odometry: WheelOdometryParams {
             rate_hz: o.rate_hz,
             speed_noise_frac: o.speed_noise_frac,
             yaw_rate_noise_rps: o.yaw_rate_noise_rps,

@@ -1,6 +1,6 @@
 //! Validation of `[world]`: lanes, buildings, trees, poles, parked cars.
 
-use super::checks::Checks;
+use super::problems::Checks;
 use super::raw::{RawLane, RawWorld};
 use super::types::*;
 

@@ -7,7 +7,7 @@
 //!  SweepContext (sensor pose, vehicle boxes at t) --------+
 //!                                                         +--> building_blocks,
 //!                                                              nearest_building_m
-//!  vehicle truth (pose, speed, yaw rate) --> Gnss::fix, Odometry::sample
+//!  vehicle truth (pose, speed, yaw rate) --> Gnss::fix, WheelOdometry::sample
 //! ```
 //!
 //! Every random draw comes from a generator the caller passes in (a seeded ChaCha stream).
@@ -15,15 +15,15 @@
 pub mod error;
 pub mod gnss;
 pub mod lidar;
-pub mod odometry;
 pub mod params;
-pub mod scene_index;
+pub mod static_index;
 pub mod stats;
+pub mod wheel_odometry;
 
 pub use error::SensorError;
 pub use gnss::{Gnss, GnssFix};
 pub use lidar::{sweep, Lidar, LidarSweep, SweepContext};
-pub use odometry::{KinematicTruth, Odometry, OdometrySample};
-pub use params::{GnssParams, LidarParams, OdometryParams, SensorParams};
-pub use scene_index::{vehicles_on_segment, StaticIndex};
+pub use params::{GnssParams, LidarParams, SensorParams, WheelOdometryParams};
+pub use static_index::{vehicles_on_segment, StaticIndex};
 pub use stats::{write_stats_csv, SensorStatsRow, SweepStats};
+pub use wheel_odometry::{KinematicTruth, WheelOdometry, WheelOdometrySample};

@@ -64,7 +64,7 @@ impl Default for GnssParams {
 
 /// Wheel odometry (speed) and IMU yaw rate with noise and a constant per-run gyro bias.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct OdometryParams {
+pub struct WheelOdometryParams {
     /// Sample rate [Hz].
     pub rate_hz: f64,
     /// Relative speed noise (standard deviation as a fraction of the speed).
@@ -75,7 +75,7 @@ pub struct OdometryParams {
     pub yaw_rate_bias_sigma_rps: f64,
 }
 
-impl Default for OdometryParams {
+impl Default for WheelOdometryParams {
     fn default() -> Self {
         Self {
             rate_hz: 100.0,
@@ -91,5 +91,5 @@ impl Default for OdometryParams {
 pub struct SensorParams {
     pub lidar: LidarParams,
     pub gnss: GnssParams,
-    pub odometry: OdometryParams,
+    pub odometry: WheelOdometryParams,
 }

@@ -34,7 +34,7 @@ impl VehicleStack {
                 }
             }
             SensorInput::Gnss(fix) => self.latest_gnss = Some(fix),
-            SensorInput::Odometry(sample) => self.latest_odometry = Some(sample),
+            SensorInput::WheelOdometry(sample) => self.latest_odometry = Some(sample),
         }
         out
     }

@@ -3,7 +3,7 @@
 //! evaluation and output-sink calls.
 
 use crate::protocol::MessageKind;
-use crate::sensors::{GnssFix, OdometrySample};
+use crate::sensors::{GnssFix, WheelOdometrySample};
 use slammot_algos::perception::Detection;
 use slammot_algos::{PointCloud, Pose2};
 use std::fmt;
@@ -29,7 +29,7 @@ pub struct SweepInput {
 pub enum SensorInput {
     Lidar(SweepInput),
     Gnss(GnssFix),
-    Odometry(OdometrySample),
+    WheelOdometry(WheelOdometrySample),
 }
 
 /// A deadline the stack sets for itself. Each names the frame (sweep stamp) it belongs to.

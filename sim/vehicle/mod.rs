@@ -27,7 +27,7 @@ pub mod perception;
 pub use build::{build_stacks, detector, CavSpec};
 pub use io::{DetectionEstimate, Estimate, Outgoing, SensorInput, StackOutput, SweepInput, Timer};
 
-use crate::sensors::{GnssFix, OdometrySample};
+use crate::sensors::{GnssFix, WheelOdometrySample};
 use local::LocalStages;
 use perception::CooperativePerception;
 use slammot_algos::localization::PoseSource;
@@ -44,7 +44,7 @@ pub struct VehicleStack {
     pending_sweep: Option<SweepInput>,
     /// Latest own GNSS fix and odometry sample (inputs of the odometry stage to come).
     latest_gnss: Option<GnssFix>,
-    latest_odometry: Option<OdometrySample>,
+    latest_odometry: Option<WheelOdometrySample>,
 }
 
 impl VehicleStack {
@@ -63,7 +63,7 @@ impl VehicleStack {
     }
 
     /// The latest own GNSS fix and odometry sample received.
-    pub fn latest_motion(&self) -> (Option<&GnssFix>, Option<&OdometrySample>) {
+    pub fn latest_motion(&self) -> (Option<&GnssFix>, Option<&WheelOdometrySample>) {
         (self.latest_gnss.as_ref(), self.latest_odometry.as_ref())
     }
 }

@@ -20,6 +20,7 @@ mod error;
 mod gt_csv;
 pub use crate::scenario::lane;
 pub mod route;
+pub mod scene;
 mod statics;
 mod traffic;
 
@@ -29,7 +30,7 @@ pub use gt_csv::write_ground_truth_csv;
 
 use crate::kernel::{SimDuration, SimTime};
 use crate::scenario::{Scenario, VehicleClass};
-use crate::scene::{DynamicBox, StaticScene};
+use crate::world::scene::{DynamicBox, StaticScene};
 use lane::LaneGeom;
 use route::Route;
 use slammot_algos::{Box3, OrientedBox, Pose2};

@@ -2,7 +2,7 @@
 //! cylinder trunk plus a sphere crown, poles as cylinders. Ids are assigned in that order.
 
 use crate::scenario::WorldSpec;
-use crate::scene::{Shape, StaticKind, StaticObject, StaticScene};
+use crate::world::scene::{Shape, StaticKind, StaticObject, StaticScene};
 use slammot_algos::OrientedBox;
 
 pub fn build_static_scene(w: &WorldSpec) -> StaticScene {

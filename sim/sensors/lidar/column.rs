@@ -4,10 +4,10 @@
 
 use super::span::{ColumnRay, Span, SphereTerms};
 use super::vehicles::PreparedBox;
-use crate::sensors::scene_index::crossings::{
+use crate::sensors::static_index::crossings::{
     circle_chord, edge_crossing, pair_crossings, Crossing,
 };
-use crate::sensors::scene_index::{StaticIndex, CIRCLE_FLAG};
+use crate::sensors::static_index::{StaticIndex, CIRCLE_FLAG};
 
 /// Reusable per-sweep buffers: nothing is allocated per column or per ray once warm.
 #[derive(Debug, Default)]

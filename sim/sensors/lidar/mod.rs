@@ -28,9 +28,9 @@ mod vehicles;
 pub use pattern::BeamPattern;
 
 use crate::kernel::{SimDuration, SimTime};
-use crate::scene::{DynamicBox, PointLabel};
-use crate::sensors::scene_index::StaticIndex;
+use crate::sensors::static_index::StaticIndex;
 use crate::sensors::{LidarParams, SensorError, SweepStats};
+use crate::world::scene::{DynamicBox, PointLabel};
 use column::ColumnScratch;
 use rand::distributions::Bernoulli;
 use rand::Rng;

@@ -6,7 +6,7 @@
 //! (grid traversal, edge crossings, circle chords, box slabs) is done once per column; each
 //! channel then only compares its height `z0 + tan(elevation) s` with the intervals.
 
-use crate::scene::PointLabel;
+use crate::world::scene::PointLabel;
 
 /// One channel's beam: `tan`, `cos`, `sin` of its elevation.
 #[derive(Debug, Clone, Copy)]

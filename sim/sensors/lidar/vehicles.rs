@@ -2,8 +2,8 @@
 //! vehicle removed), each tested per column with a bounding-circle rejection first.
 
 use super::span::{ColumnRay, Span};
-use crate::scene::{DynamicBox, PointLabel};
-use crate::sensors::scene_index::crossings::rect_interval;
+use crate::sensors::static_index::crossings::rect_interval;
+use crate::world::scene::{DynamicBox, PointLabel};
 
 /// A vehicle box ready for the column test.
 #[derive(Debug, Clone, Copy)]

@@ -242,8 +242,8 @@ mod tests {
     fn point_in_footprint() {
         let edges = square_edges();
         let obj = ObjectInfo {
-            label: crate::scene::PointLabel::Ground,
-            kind: crate::scene::StaticKind::Building,
+            label: crate::world::scene::PointLabel::Ground,
+            kind: crate::world::scene::StaticKind::Building,
             reflectivity: 0.5,
             z_min_m: 0.0,
             z_max_m: 1.0,

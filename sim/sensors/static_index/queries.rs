@@ -2,7 +2,7 @@
 
 use super::crossings::{edge_crossing, inside_footprint, pair_crossings, rect_interval};
 use super::{StaticIndex, CIRCLE_FLAG};
-use crate::scene::{DynamicBox, StaticKind};
+use crate::world::scene::{DynamicBox, StaticKind};
 
 impl StaticIndex {
     /// Whether a building prism cuts the 3D segment `a -> b` [m, world]: some part of the

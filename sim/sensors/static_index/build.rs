@@ -2,8 +2,8 @@
 
 use super::grid::Grid;
 use super::{Circle, Edge, ObjectInfo, StaticIndex, CIRCLE_FLAG};
-use crate::scene::{PointLabel, Shape, StaticObject, StaticScene};
 use crate::sensors::SensorError;
+use crate::world::scene::{PointLabel, Shape, StaticObject, StaticScene};
 use slammot_algos::geometry::polygon_area;
 
 /// Largest number of cells along one axis; the cell size grows beyond it.

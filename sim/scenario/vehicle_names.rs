@@ -3,7 +3,7 @@
 use super::types::Scenario;
 
 /// Problems of keys that name vehicles: every name must be a CAV of `[traffic]`.
-pub fn cross_check(scn: &Scenario) -> Vec<(String, String)> {
+pub fn check_vehicle_names(scn: &Scenario) -> Vec<(String, String)> {
     let cavs: Vec<&str> =
         scn.traffic.vehicles.iter().filter(|v| v.is_cav).map(|v| v.name.as_str()).collect();
     let mut problems = Vec::new();

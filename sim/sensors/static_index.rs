@@ -21,8 +21,8 @@ mod queries;
 
 pub use queries::vehicles_on_segment;
 
-use crate::scene::{PointLabel, StaticKind, StaticScene};
 use crate::sensors::SensorError;
+use crate::world::scene::{PointLabel, StaticKind, StaticScene};
 use grid::Grid;
 
 /// Default side of a grid cell [m].

@@ -7,7 +7,7 @@
 
 use crate::kernel::{SimDuration, SimTime};
 use crate::sensors::error::check;
-use crate::sensors::{OdometryParams, SensorError};
+use crate::sensors::{SensorError, WheelOdometryParams};
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 use slammot_algos::Pose2;
@@ -24,7 +24,7 @@ pub struct KinematicTruth {
 
 /// One odometry / IMU sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct OdometrySample {
+pub struct WheelOdometrySample {
     pub t: SimTime,
     /// Measured forward speed [m/s].
     pub speed_mps: f64,
@@ -32,19 +32,19 @@ pub struct OdometrySample {
     pub yaw_rate_rps: f64,
 }
 
-/// Odometry of one vehicle: settings plus its gyro bias.
+/// WheelOdometry of one vehicle: settings plus its gyro bias.
 #[derive(Debug, Clone)]
-pub struct Odometry {
-    params: OdometryParams,
+pub struct WheelOdometry {
+    params: WheelOdometryParams,
     bias_rps: f64,
 }
 
-impl Odometry {
+impl WheelOdometry {
     /// Validates `params` and draws the vehicle's constant gyro bias from `rng` (one normal).
     pub fn new<R: Rng + ?Sized>(
-        params: OdometryParams,
+        params: WheelOdometryParams,
         rng: &mut R,
-    ) -> Result<Odometry, SensorError> {
+    ) -> Result<WheelOdometry, SensorError> {
         let p = &params;
         check(
             p.rate_hz.is_finite() && p.rate_hz > 0.0,
@@ -73,7 +73,7 @@ impl Odometry {
         )?;
         let n: f64 = StandardNormal.sample(rng);
         let bias_rps = p.yaw_rate_bias_sigma_rps * n;
-        Ok(Odometry { params, bias_rps })
+        Ok(WheelOdometry { params, bias_rps })
     }
 
     /// The constant gyro bias of this vehicle [rad/s].
@@ -92,10 +92,10 @@ impl Odometry {
         t: SimTime,
         truth: &KinematicTruth,
         rng: &mut R,
-    ) -> OdometrySample {
+    ) -> WheelOdometrySample {
         let ns: f64 = StandardNormal.sample(rng);
         let nw: f64 = StandardNormal.sample(rng);
-        OdometrySample {
+        WheelOdometrySample {
             t,
             speed_mps: truth.speed_mps * (1.0 + self.params.speed_noise_frac * ns),
             yaw_rate_rps: truth.yaw_rate_rps + self.bias_rps + self.params.yaw_rate_noise_rps * nw,
