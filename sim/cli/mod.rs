@@ -6,6 +6,7 @@ mod channel_cmd;
 pub mod progress;
 mod run_cmd;
 mod sweep_cmd;
+mod sweep_progress;
 
 pub use args::{Cli, Command};
 

@@ -145,7 +145,7 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
     let opts = ExecOptions {
         jobs: a.jobs.unwrap_or(0),
         shard,
-        progress: !a.quiet,
+        progress: super::sweep_progress::callback(!a.quiet),
         ..ExecOptions::default()
     };
     let runner = ScenarioRunner {

@@ -31,7 +31,9 @@ mod store;
 mod table;
 
 pub use error::SweepError;
-pub use exec::{execute, guarded, ExecOptions, FailedRun, Runner, SweepSummary};
+pub use exec::{
+    execute, guarded, ExecOptions, FailedRun, Runner, SweepProgress, SweepProgressFn, SweepSummary,
+};
 pub use merge::{merge, MergeSummary};
 pub use metrics::{format_float, MetricValue, Metrics, FLOAT_SIGNIFICANT_DIGITS};
 pub use overrides::{apply_overrides, set_override, value_label, value_repr};

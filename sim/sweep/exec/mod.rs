@@ -14,8 +14,6 @@
 //! `result.json`, rows are written in run-index order, and a run's outcome depends only on its
 //! spec (the runner's contract).
 
-mod progress;
-
 use std::fs;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
@@ -84,20 +82,46 @@ fn groups<'a>(
     out
 }
 
+/// Where a sweep stands, as told to [`ExecOptions::progress`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SweepProgress {
+    /// Runs to execute now, and how many of them are done.
+    pub todo: usize,
+    pub done: usize,
+    /// Runs skipped because they were already done, and runs failed so far.
+    pub skipped: usize,
+    pub failed: usize,
+}
+
+/// Told after every finished run (a CLI draws a bar with it; the library draws nothing).
+pub type SweepProgressFn = Arc<dyn Fn(SweepProgress) + Send + Sync>;
+
 /// How to execute a plan.
-#[derive(Debug, Clone, Default)]
+#[derive(Clone, Default)]
 pub struct ExecOptions {
     /// Worker threads (runs in parallel); 0 means one per available CPU.
     pub jobs: usize,
     /// Run only this shard's runs (`index % n == k - 1`); `None`: all runs.
     pub shard: Option<Shard>,
-    /// Draw a progress bar on stderr (only when stderr is a terminal).
-    pub progress: bool,
+    /// Told of the progress after every finished run.
+    pub progress: Option<SweepProgressFn>,
     /// Run again the runs whose `result.json` records a failure (default: keep them).
     pub retry_failed: bool,
     /// When set to true (e.g. by a Ctrl-C handler), no further run starts; runs in flight
     /// finish and are kept, and `execute` returns [`SweepError::Interrupted`].
     pub cancel: Option<Arc<AtomicBool>>,
+}
+
+impl std::fmt::Debug for ExecOptions {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ExecOptions")
+            .field("jobs", &self.jobs)
+            .field("shard", &self.shard)
+            .field("progress", &self.progress.is_some())
+            .field("retry_failed", &self.retry_failed)
+            .field("cancel", &self.cancel)
+            .finish()
+    }
 }
 
 /// A failed run, for reporting.
@@ -208,7 +232,7 @@ pub fn execute(
     let todo: Vec<&RunSpec> =
         (selected.iter().copied()).filter(|r| !finished(plan, r, out, opts.retry_failed)).collect();
     let skipped = selected.len() - todo.len();
-    let bar = progress::bar(todo.len(), skipped, opts.progress);
+    let done_now = AtomicUsize::new(0);
     let failed_now = AtomicUsize::new(0);
     let jobs = if opts.jobs == 0 {
         std::thread::available_parallelism().map_or(1, |n| n.get())
@@ -223,10 +247,13 @@ pub fn execute(
         }
         let count = |status: &Result<RunStatus, SweepError>| {
             if matches!(status, Ok(RunStatus::Failed)) {
-                let f = failed_now.fetch_add(1, Ordering::SeqCst) + 1;
-                bar.set_message(progress::message(skipped, f));
+                failed_now.fetch_add(1, Ordering::SeqCst);
             }
-            bar.inc(1);
+            let done = done_now.fetch_add(1, Ordering::SeqCst) + 1;
+            if let Some(tell) = &opts.progress {
+                let failed = failed_now.load(Ordering::SeqCst);
+                tell(SweepProgress { todo: todo.len(), done, skipped, failed });
+            }
         };
         let Some(key) = key else {
             // Runs that share nothing: each on its own, cancellable between runs.
@@ -258,7 +285,6 @@ pub fn execute(
         }
         runner.group_done(&key);
     }
-    bar.finish_and_clear();
     let mut executed = 0;
     for outcome in outcomes.into_iter().flatten() {
         outcome?;
