@@ -448,3 +448,60 @@ fn failed_runs_are_recorded_and_the_rest_complete() {
     let s = run(&plan, &retry, dir.path(), &o);
     assert_eq!((retry.calls.load(Ordering::SeqCst), s.ok), (2, 36));
 }
+
+/// A runner whose runs of one seed form a group: records the order in which groups run and
+/// finish, and runs each group through the default `run_group`.
+struct GroupedRunner {
+    inner: FakeRunner,
+    events: std::sync::Mutex<Vec<String>>,
+}
+
+impl Runner for GroupedRunner {
+    fn run(&self, spec: &RunSpec, run_dir: &Path) -> Result<Metrics, String> {
+        self.events.lock().unwrap_or_else(|e| e.into_inner()).push(format!("run s{}", spec.seed));
+        self.inner.run(spec, run_dir)
+    }
+
+    fn group_key(&self, spec: &RunSpec) -> Option<String> {
+        Some(format!("s{}", spec.seed))
+    }
+
+    fn group_done(&self, key: &str) {
+        self.events.lock().unwrap_or_else(|e| e.into_inner()).push(format!("done {key}"));
+    }
+}
+
+#[test]
+fn grouped_runs_give_the_ungrouped_table_and_groups_run_one_at_a_time() {
+    let plan = plan();
+    let (whole, _) = sweep_dir(&plan, None);
+    let want = read(&whole.path().join("results.csv"));
+    let dir = tmp();
+    let grouped = GroupedRunner { inner: FakeRunner::default(), events: Default::default() };
+    let s = execute(&plan, &grouped, dir.path(), &opts(2)).unwrap_or_else(|e| panic!("{e}"));
+    assert!(read(&s.results_csv) == want, "grouped results.csv differs from the ungrouped one");
+    let events = grouped.events.into_inner().unwrap_or_else(|e| e.into_inner());
+    // Every run of a group comes before the group's `done`, and no run of another group between.
+    let mut seen_done = std::collections::BTreeSet::new();
+    let mut current: Option<String> = None;
+    for e in &events {
+        match e.split_once(' ') {
+            Some(("run", k)) => {
+                assert!(!seen_done.contains(k), "run of {k} after its group was done: {events:?}");
+                assert!(
+                    current.as_deref().is_none_or(|c| c == k),
+                    "groups interleaved: {events:?}"
+                );
+                current = Some(k.to_string());
+            }
+            Some(("done", k)) => {
+                assert_eq!(current.as_deref(), Some(k), "{events:?}");
+                seen_done.insert(k.to_string());
+                current = None;
+            }
+            _ => panic!("unexpected event {e}"),
+        }
+    }
+    let seeds: std::collections::BTreeSet<u64> = plan.runs.iter().map(|r| r.seed).collect();
+    assert_eq!(seen_done.len(), seeds.len(), "one group per seed: {events:?}");
+}
