@@ -34,7 +34,9 @@ mod plots;
 mod radio;
 mod sensing;
 pub mod sinks;
+mod sweep_runner;
 mod tallies;
 
 pub use driver::{run, run_with, ProgressFn, RunError, RunOptions, RunOutcome, SteppedRun};
 pub use events::Event;
+pub use sweep_runner::ScenarioRunner;
