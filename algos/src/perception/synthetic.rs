@@ -69,43 +69,95 @@ fn ray_box(o: [f64; 3], d: [f64; 3], b: &Box3) -> Option<f64> {
 }
 
 impl SyntheticLidar {
+    /// Elevation of channel `ch` [rad].
+    fn elevation_rad(&self, ch: usize) -> f64 {
+        let frac = if self.channels > 1 { ch as f64 / (self.channels - 1) as f64 } else { 0.0 };
+        (self.min_elevation_deg + frac * (self.max_elevation_deg - self.min_elevation_deg))
+            .to_radians()
+    }
+
+    /// The ray of channel elevation `el` [rad] at azimuth step `az` from a sensor at `pose`:
+    /// its unit direction in the sensor frame and the (range [m], intensity) of the nearest
+    /// surface it hits, or `None` past the maximum range.
+    fn cast(
+        &self,
+        pose: &Pose2,
+        el: f64,
+        az: usize,
+        scene: &[SceneBox],
+    ) -> Option<([f64; 3], f64, f32)> {
+        let o = [pose.x_m, pose.y_m, self.mount_height_m];
+        let a = az as f64 / self.azimuth_steps as f64 * std::f64::consts::TAU;
+        let ds = [el.cos() * a.cos(), el.cos() * a.sin(), el.sin()];
+        let dw = pose.transform_point([ds[0], ds[1]]);
+        let d = [dw[0] - pose.x_m, dw[1] - pose.y_m, ds[2]];
+        let mut best = (self.max_range_m, -1.0f32);
+        if d[2] < 0.0 {
+            best = (best.0.min(-o[2] / d[2]), 0.15);
+            if best.0 >= self.max_range_m {
+                best.1 = -1.0;
+            }
+        }
+        for b in scene {
+            if let Some(t) = ray_box(o, d, &b.shape).filter(|t| *t < best.0) {
+                best = (t, b.intensity);
+            }
+        }
+        (best.1 >= 0.0).then_some((ds, best.0, best.1))
+    }
+
     /// One sweep from a sensor at `pose` (world frame), points in the sensor frame.
     pub fn scan(&self, pose: &Pose2, scene: &[SceneBox], rng: &mut impl Rng) -> PointCloud {
         let noise = Normal::new(0.0, self.range_noise_m.max(0.0)).ok();
         let mut points = Vec::with_capacity(self.channels * self.azimuth_steps);
-        let o = [pose.x_m, pose.y_m, self.mount_height_m];
         for ch in 0..self.channels {
-            let frac = if self.channels > 1 { ch as f64 / (self.channels - 1) as f64 } else { 0.0 };
-            let el = (self.min_elevation_deg
-                + frac * (self.max_elevation_deg - self.min_elevation_deg))
-                .to_radians();
+            let el = self.elevation_rad(ch);
             for az in 0..self.azimuth_steps {
-                let a = az as f64 / self.azimuth_steps as f64 * std::f64::consts::TAU;
-                let ds = [el.cos() * a.cos(), el.cos() * a.sin(), el.sin()];
-                let dw = pose.transform_point([ds[0], ds[1]]);
-                let d = [dw[0] - pose.x_m, dw[1] - pose.y_m, ds[2]];
-                let mut best = (self.max_range_m, -1.0f32);
-                if d[2] < 0.0 {
-                    best = (best.0.min(-o[2] / d[2]), 0.15);
-                    if best.0 >= self.max_range_m {
-                        best.1 = -1.0;
-                    }
-                }
-                for b in scene {
-                    if let Some(t) = ray_box(o, d, &b.shape).filter(|t| *t < best.0) {
-                        best = (t, b.intensity);
-                    }
-                }
-                if best.1 < 0.0 {
+                let Some((ds, range_m, intensity)) = self.cast(pose, el, az, scene) else {
                     continue;
-                }
-                let t = best.0 + noise.map_or(0.0, |n| n.sample(rng));
+                };
+                let t = range_m + noise.map_or(0.0, |n| n.sample(rng));
                 points.push(LidarPoint {
                     x_m: (t * ds[0]) as f32,
                     y_m: (t * ds[1]) as f32,
                     z_m: (t * ds[2]) as f32,
-                    intensity: best.1,
+                    intensity,
                     time_offset_s: 0.0,
+                });
+            }
+        }
+        PointCloud { stamp_ns: 0, points }
+    }
+
+    /// One sweep taken while the sensor moves: the column of azimuth step `az` fires at
+    /// `t = az / azimuth_steps * sweep_s` [s] after the sweep start, from the sensor pose
+    /// `pose_at(t)` (world frame). Each point is in the sensor frame of its own firing time and
+    /// carries that time in `time_offset_s` (a motion-distorted sweep, as a spinning LiDAR
+    /// delivers it). Points come in firing order, column by column; `stamp_ns` is 0.
+    pub fn scan_moving(
+        &self,
+        pose_at: &dyn Fn(f64) -> Pose2,
+        sweep_s: f64,
+        scene: &[SceneBox],
+        rng: &mut impl Rng,
+    ) -> PointCloud {
+        let noise = Normal::new(0.0, self.range_noise_m.max(0.0)).ok();
+        let elevations: Vec<f64> = (0..self.channels).map(|ch| self.elevation_rad(ch)).collect();
+        let mut points = Vec::with_capacity(self.channels * self.azimuth_steps);
+        for az in 0..self.azimuth_steps {
+            let time_s = az as f64 / self.azimuth_steps as f64 * sweep_s;
+            let pose = pose_at(time_s);
+            for &el in &elevations {
+                let Some((ds, range_m, intensity)) = self.cast(&pose, el, az, scene) else {
+                    continue;
+                };
+                let t = range_m + noise.map_or(0.0, |n| n.sample(rng));
+                points.push(LidarPoint {
+                    x_m: (t * ds[0]) as f32,
+                    y_m: (t * ds[1]) as f32,
+                    z_m: (t * ds[2]) as f32,
+                    intensity,
+                    time_offset_s: time_s as f32,
                 });
             }
         }
