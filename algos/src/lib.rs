@@ -8,7 +8,9 @@
 //!      +--> perception: pillar features F, confidence C, request map N = 1 - C,
 //!      |                selection policies, fusion, decoding into OrientedBox detections
 //!      |
-//!      +--> (odometry, place recognition, relative pose, factor graph, tracking: later stages)
+//!      +--> slam::odometry: the pose of each sweep in the CAV's map frame (icp, KISS-ICP)
+//!      |
+//!      +--> (place recognition, relative pose, factor graph, tracking: later stages)
 //!
 //!  geometry:   Pose2 (SE(2)), Pose3 (SE(2) + height), Se3, OrientedBox / Box3, BEV IoU;
 //!              lie: Exp / Log, adjoints, Jacobians, covariance propagation (SE(2), SE(3))
@@ -26,5 +28,6 @@ pub mod conformance;
 pub mod geometry;
 pub mod localization;
 pub mod perception;
+pub mod slam;
 
 pub use geometry::{bev_iou, Box3, LidarPoint, OrientedBox, PointCloud, Pose2, Pose3, Se3};

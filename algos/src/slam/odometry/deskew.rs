@@ -1,0 +1,59 @@
+//! Motion compensation under a constant twist: a spinning LiDAR measures each point from where
+//! the sensor is at that point's firing time, so a sweep taken while moving is distorted.
+//! With the sensor's twist `xi` (body frame, `[v; omega]` in [m/s] and [rad/s]) taken as
+//! constant over the sweep, the sensor at `t` seconds after the stamp is at `Exp(t xi)` in its
+//! frame at the stamp, and a point `p` measured then is `Exp(t xi) p` in the stamp's frame.
+
+use crate::geometry::lie::{LieGroup, Tangent};
+use crate::geometry::{PointCloud, Se3};
+use nalgebra::Vector3;
+
+/// The twist of a sensor driving forward at `speed_mps` along its x while turning at
+/// `yaw_rate_radps` about its z: `[v, 0, 0, 0, 0, omega]`.
+pub fn wheel_twist(speed_mps: f64, yaw_rate_radps: f64) -> Tangent<6> {
+    Tangent::<6>::new(speed_mps, 0.0, 0.0, 0.0, 0.0, yaw_rate_radps)
+}
+
+/// The constant twist that moves the sensor by `motion` in `dt_s` seconds: `Log(motion) / dt`.
+/// Zero when `dt_s` is not positive or the result is not finite.
+pub fn twist_of(motion: &Se3, dt_s: f64) -> Tangent<6> {
+    if dt_s.is_nan() || dt_s <= 0.0 {
+        return Tangent::<6>::zeros();
+    }
+    let xi = motion.log() / dt_s;
+    if xi.iter().all(|v| v.is_finite()) {
+        xi
+    } else {
+        Tangent::<6>::zeros()
+    }
+}
+
+/// The points of `cloud` in the sensor frame at its stamp, each moved by `Exp(t xi)` for its
+/// own `time_offset_s` `t` (see the module doc). Points with a non-finite coordinate or time
+/// are dropped; a zero twist leaves the points as they are (in `f64`).
+pub fn deskew(cloud: &PointCloud, twist: &Tangent<6>) -> Vec<Vector3<f64>> {
+    let moving = twist.iter().any(|v| *v != 0.0);
+    let mut out = Vec::with_capacity(cloud.len());
+    // Points of one firing column share their time: one Exp per distinct time in a row.
+    let mut cached: Option<(f32, Se3)> = None;
+    for p in &cloud.points {
+        let v = Vector3::new(f64::from(p.x_m), f64::from(p.y_m), f64::from(p.z_m));
+        if !(v.iter().all(|c| c.is_finite()) && p.time_offset_s.is_finite()) {
+            continue;
+        }
+        if !moving {
+            out.push(v);
+            continue;
+        }
+        let at = match cached {
+            Some((t, pose)) if t == p.time_offset_s => pose,
+            _ => {
+                let pose = Se3::exp(&(twist * f64::from(p.time_offset_s)));
+                cached = Some((p.time_offset_s, pose));
+                pose
+            }
+        };
+        out.push(at.transform_point(&v));
+    }
+    out
+}
