@@ -22,6 +22,10 @@
 //!   boxes; F (every cell present), C in [0, 1], D = C > threshold and N = 1 - C share the grid;
 //!   boxes finite, of positive size, scores in [0, 1]; front-end boxes = decode(F);
 //!   deterministic.
+//! - [`odometry_conformance!`](crate::odometry_conformance), for
+//!   [`Odometry`](crate::slam::odometry::Odometry) ([`odometry`]): the first sweep at the
+//!   identity (after a reset too); stamps kept, poses and covariances finite; sweeps without
+//!   usable points flagged degenerate or leaving the pose; deterministic.
 //!
 //! Each macro takes a module name and an expression whose value implements the trait (evaluated
 //! once per test, in a module that sees the caller's imports; for a `Box<dyn Trait>` pass
@@ -36,11 +40,14 @@
 //! # fn main() {}
 //! ```
 //!
-//! The checks run on the seeded scene of [`fixtures`] (built once per test binary).
+//! The checks run on the seeded scene of [`fixtures`] (built once per test binary). The
+//! odometry is stateful: its macro evaluates the expression once for every fresh stage a check
+//! needs (a `Box<dyn Odometry>` is passed as it is).
 
 pub mod detector;
 pub mod fixtures;
 pub mod fusion;
+pub mod odometry;
 pub mod selection;
 
 /// Generates `mod $name` with the [`selection`] checks of the policy `$policy` (an expression
@@ -134,6 +141,43 @@ macro_rules! bev_detector_conformance {
             #[test]
             fn is_deterministic() {
                 $crate::conformance::detector::is_deterministic(&$detector);
+            }
+        }
+    };
+}
+
+/// Generates `mod $name` with the [`odometry`] checks of `$odometry` (an expression whose
+/// value implements [`Odometry`](crate::slam::odometry::Odometry), evaluated for every fresh
+/// stage a check needs).
+#[macro_export]
+macro_rules! odometry_conformance {
+    ($name:ident, $odometry:expr) => {
+        mod $name {
+            #[allow(unused_imports)]
+            use super::*;
+
+            fn make() -> Box<dyn $crate::slam::odometry::Odometry> {
+                Box::new($odometry)
+            }
+
+            #[test]
+            fn first_sweep_is_at_the_identity() {
+                $crate::conformance::odometry::first_sweep_is_at_the_identity(&make);
+            }
+
+            #[test]
+            fn empty_sweeps_are_handled() {
+                $crate::conformance::odometry::empty_sweeps_are_handled(&make);
+            }
+
+            #[test]
+            fn outputs_are_finite() {
+                $crate::conformance::odometry::outputs_are_finite(&make);
+            }
+
+            #[test]
+            fn is_deterministic() {
+                $crate::conformance::odometry::is_deterministic(&make);
             }
         }
     };

@@ -13,8 +13,10 @@ use slammot_algos::perception::selection::{
     Where2comm, Where2commParams, Who2com, Who2comParams,
 };
 use slammot_algos::perception::ClassicalBevDetector;
+use slammot_algos::slam::odometry::{IcpOdometry, IcpParams, Odometry, OdometryKind};
 use slammot_algos::{
-    bev_detector_conformance, feature_fusion_conformance, selection_policy_conformance,
+    bev_detector_conformance, feature_fusion_conformance, odometry_conformance,
+    selection_policy_conformance,
 };
 
 fn by_name(name: &str) -> Box<dyn SelectionPolicy> {
@@ -87,6 +89,18 @@ feature_fusion_conformance!(mode_max, *FusionMode::Max.build());
 bev_detector_conformance!(classical_opv2v, ClassicalBevDetector::default());
 bev_detector_conformance!(classical_square, scene_detector());
 
+odometry_conformance!(icp, IcpOdometry::new(IcpParams::default()));
+odometry_conformance!(
+    icp_raw_fine_voxels,
+    IcpOdometry::new(IcpParams {
+        deskew: false,
+        voxel_m: 0.5,
+        max_points_per_voxel: 5,
+        ..Default::default()
+    })
+);
+odometry_conformance!(icp_by_name, OdometryKind::Icp.build());
+
 #[test]
 fn policy_names_round_trip() {
     for kind in PolicyKind::ALL {
@@ -136,4 +150,22 @@ fn fixtures_are_not_vacuous() {
         .count();
     assert!(shared > 3000, "only {shared} cells observed by two agents or more");
     assert_eq!(slammot_algos::conformance::fusion::input_lists().len(), 2 * s.neighbours.len() + 3);
+}
+
+#[test]
+fn odometry_fixtures_are_not_vacuous() {
+    // The drive sweeps register and move 1 m a sweep after the first registration (which, in
+    // this sparse street, ground rings hold near zero motion: see the odometry tests); the
+    // empty sweep and the scattered points are not registered.
+    let mut odom = IcpOdometry::new(IcpParams::default());
+    let inputs = slammot_algos::conformance::odometry::inputs();
+    let got: Vec<_> = inputs.iter().map(|i| odom.process(&i.cloud, i.prior.as_ref())).collect();
+    for k in [1, 2, 4, 6, 7, 9] {
+        let e = &got[k];
+        assert!(!e.degenerate && e.correspondences > 500, "sweep {k}: {e:?}");
+    }
+    let step = |a: usize, b: usize| got[b].pose.translation_m.x - got[a].pose.translation_m.x;
+    assert!((step(1, 2) - 1.0).abs() < 0.05 && (step(2, 4) - 2.0).abs() < 0.05);
+    assert!(got[3].degenerate && got[3].correspondences == 0);
+    assert!(got[5].degenerate && got[5].correspondences < 100);
 }
