@@ -17,15 +17,29 @@ use std::collections::{HashMap, HashSet};
 use std::hash::{BuildHasherDefault, Hasher};
 
 /// The integer coordinates of a voxel.
-type VoxelKey = [i32; 3];
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct VoxelKey([i32; 3]);
 
-/// A fixed, seedless multiplicative hasher for voxel keys (FxHash's mixing step).
+impl std::hash::Hash for VoxelKey {
+    /// One word: 21 bits of each coordinate (keys that share them only share a bucket).
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        let [x, y, z] = self.0.map(|c| u64::from(c as u32) & 0x1f_ffff);
+        state.write_u64((x << 42) | (y << 21) | z);
+    }
+}
+
+/// A fixed, seedless hasher for voxel keys: FxHash's mixing step per word and splitmix64's
+/// finalizer (a product alone leaves the low bits, which pick the bucket, to the low bits of
+/// the key).
 #[derive(Debug, Default, Clone, Copy)]
 struct KeyHasher(u64);
 
 impl Hasher for KeyHasher {
     fn finish(&self) -> u64 {
-        self.0
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
     }
 
     fn write(&mut self, bytes: &[u8]) {
@@ -37,21 +51,13 @@ impl Hasher for KeyHasher {
     fn write_u64(&mut self, v: u64) {
         self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
     }
-
-    fn write_i32(&mut self, v: i32) {
-        self.write_u64(u64::from(v as u32));
-    }
-
-    fn write_usize(&mut self, v: usize) {
-        self.write_u64(v as u64);
-    }
 }
 
 type FixedState = BuildHasherDefault<KeyHasher>;
 
 /// The voxel of `p` for voxels of `size_m` (saturating far outside the `i32` range).
 fn key(p: &Vector3<f64>, size_m: f64) -> VoxelKey {
-    [(p.x / size_m).floor() as i32, (p.y / size_m).floor() as i32, (p.z / size_m).floor() as i32]
+    VoxelKey(p.map(|c| (c / size_m).floor() as i32).into())
 }
 
 /// One point per voxel of `size_m` [m]: the first of each voxel, in input order. A
@@ -127,11 +133,10 @@ impl VoxelMap {
     /// The closest map point to `q` among the 27 voxels around it, with its squared distance
     /// [m^2] (the first of equally close ones).
     pub fn nearest(&self, q: &Vector3<f64>) -> Option<(Vector3<f64>, f64)> {
-        let c = key(q, self.voxel_m);
+        let c = key(q, self.voxel_m).0;
         let mut best: Option<(Vector3<f64>, f64)> = None;
         for d in NEIGHBOURHOOD {
-            let k =
-                [c[0].saturating_add(d[0]), c[1].saturating_add(d[1]), c[2].saturating_add(d[2])];
+            let k = VoxelKey([0, 1, 2].map(|i| c[i].saturating_add(d[i])));
             if let Some((_, b2)) = best {
                 if self.box_distance_sq(&k, q) >= b2 {
                     continue;
@@ -152,10 +157,9 @@ impl VoxelMap {
     pub fn within(&self, q: &Vector3<f64>, radius_m: f64, out: &mut Vec<Vector3<f64>>) {
         out.clear();
         let r2 = radius_m * radius_m;
-        let c = key(q, self.voxel_m);
+        let c = key(q, self.voxel_m).0;
         for d in NEIGHBOURHOOD {
-            let k =
-                [c[0].saturating_add(d[0]), c[1].saturating_add(d[1]), c[2].saturating_add(d[2])];
+            let k = VoxelKey([0, 1, 2].map(|i| c[i].saturating_add(d[i])));
             if self.box_distance_sq(&k, q) > r2 {
                 continue;
             }
@@ -167,6 +171,7 @@ impl VoxelMap {
 
     /// Squared distance from `q` to the cube of voxel `k` [m^2].
     fn box_distance_sq(&self, k: &VoxelKey, q: &Vector3<f64>) -> f64 {
+        let k = &k.0;
         let mut d2 = 0.0;
         for i in 0..3 {
             let lo = f64::from(k[i]) * self.voxel_m;
