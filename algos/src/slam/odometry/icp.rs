@@ -19,7 +19,7 @@
 //! without KISS-ICP's later minimum spacing between the points of a voxel; single-threaded.
 
 use super::deskew::{deskew, twist_of, wheel_twist};
-use super::registration::{analyse, register, DegeneracyParams, IcpSettings};
+use super::registration::{analyse, register, DegeneracyParams, IcpSettings, Solution};
 use super::threshold::AdaptiveThreshold;
 use super::voxel::{voxel_downsample, VoxelMap};
 use super::{MotionPrior, Odometry, OdometryEstimate};
@@ -208,10 +208,7 @@ impl Odometry for IcpOdometry {
             if deg.degenerate_dims > 0 {
                 let again =
                     register(&source, &self.map, &prediction, &settings, Some(&deg.projection));
-                sol = super::registration::Solution {
-                    iterations: sol.iterations + again.iterations,
-                    ..again
-                };
+                sol = Solution { iterations: sol.iterations + again.iterations, ..again };
             }
             out.iterations = sol.iterations;
             out.correspondences = sol.correspondences as u32;
