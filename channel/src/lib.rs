@@ -44,11 +44,16 @@
 //! - The byte budget polices (drops at `send`) instead of shaping; the deadline applies until
 //!   the message's last segment first goes on the air.
 //! - Only the 802.11p MAC; C-V2X / NR sidelink mode 2 is not modelled.
+//!
+//! Conformance (feature `conformance`): test macros checking an implementation of each stage
+//! trait against its contract (module `conformance`).
 
 // Units are written in brackets (`[m]`, `[dBm]`), which rustdoc would take for links.
 #![allow(rustdoc::broken_intra_doc_links)]
 
 pub mod config;
+#[cfg(feature = "conformance")]
+pub mod conformance;
 pub mod faults;
 pub mod link_budget;
 pub mod mac;
