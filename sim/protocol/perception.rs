@@ -5,7 +5,8 @@
 //!                             sender pose x_m f64, y_m f64, yaw_rad f64 | body
 //!  PerceptionRequest body:    round u8 (0 = first round, 1 = select) | request map (codec, may be empty)
 //!  PerceptionReply body:      0 u8 | score f64          (when2com / who2com matching score)
-//!                             1 u8 | dynamic mask (codec)  (ce)
+//!                             1 u8 | length_m f32 | width_m f32 | dynamic mask (codec)  (ce: the
+//!                             sender's own body, which it left out of its mask)
 //!  Features body:             feature map (codec, full or sparse)
 //!  Boxes body:                boxes (codec)
 //!  RawCloud body:             points (codec)

@@ -1,6 +1,7 @@
 //! Binary masks over a [`BevGrid`](super::BevGrid)'s cells.
 
 use super::grid::BevGrid;
+use crate::geometry::OrientedBox;
 
 /// A binary mask over a grid (the dynamic mask D, the selection mask M).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -44,8 +45,44 @@ impl BinaryMask {
         self.cells.iter().zip(&other.cells).filter(|(a, b)| **a && !**b).count()
     }
 
+    /// Clears the cells of `grid` whose centre lies in `footprint` (grid frame): a vehicle's own
+    /// body, which is no news to anyone who knows where the vehicle is.
+    pub fn clear_inside(&mut self, grid: &BevGrid, footprint: &OrientedBox) {
+        let reach = 0.5 * footprint.length_m.hypot(footprint.width_m);
+        let (cx, cy) = (footprint.x_m, footprint.y_m);
+        for (i, c) in self.cells.iter_mut().enumerate() {
+            if !*c {
+                continue;
+            }
+            let p = grid.centre_of_index(i);
+            if (p[0] - cx).abs() <= reach && (p[1] - cy).abs() <= reach && footprint.contains(p) {
+                *c = false;
+            }
+        }
+    }
+
     /// Flat indices of the set cells, ascending.
     pub fn indices(&self) -> Vec<u32> {
         self.cells.iter().enumerate().filter(|(_, c)| **c).map(|(i, _)| i as u32).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clear_inside_clears_exactly_the_cells_whose_centre_is_in_the_box() {
+        let g = BevGrid::square_51_2m();
+        let mut m = BinaryMask::new(g.rows(), g.cols());
+        m.cells.iter_mut().for_each(|c| *c = true);
+        let body = OrientedBox::new(3.0, -2.0, 0.6, 5.5, 2.8);
+        m.clear_inside(&g, &body);
+        for (i, c) in m.cells.iter().enumerate() {
+            assert_eq!(*c, !body.contains(g.centre_of_index(i)), "cell {i}");
+        }
+        // 5.5 m x 2.8 m at 0.4 m cells: about 15.4 m^2 / 0.16 m^2 = 96 cells.
+        let cleared = g.num_cells() - m.count();
+        assert!((85..=110).contains(&cleared), "{cleared} cells cleared");
     }
 }

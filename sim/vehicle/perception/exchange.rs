@@ -10,10 +10,23 @@ use slammot_algos::codec;
 use slammot_algos::localization::PoseSource;
 use slammot_algos::perception::fusion::{warp_mask, warp_values};
 use slammot_algos::perception::selection::{Candidate, EgoView, NeighbourView, Payload, Reply};
-use slammot_algos::perception::Detection;
+use slammot_algos::perception::{BinaryMask, Detection};
+use slammot_algos::OrientedBox;
 
 /// Requests older than this are forgotten [ns].
 const REQUEST_MEMORY_NS: u64 = 1_000_000_000;
+
+/// Largest vehicle length or width a reply may claim [m].
+const MAX_VEHICLE_SIZE_M: f32 = 30.0;
+
+/// Margin added to a vehicle's length and width when its body is left out of a mask [m] (box
+/// fits and the mask's cells reach about a cell beyond the body on each side).
+const BODY_MARGIN_M: f64 = 1.0;
+
+/// The body of a vehicle of length `l` and width `w` [m] at `pose`, with the margin.
+fn footprint_at(pose: slammot_algos::Pose2, l: f64, w: f64) -> OrientedBox {
+    OrientedBox::new(pose.x_m, pose.y_m, pose.yaw_rad, l + BODY_MARGIN_M, w + BODY_MARGIN_M)
+}
 
 fn out(to: Option<u32>, kind: MessageKind, prefix: Prefix, body: &[u8], cells: u64) -> Outgoing {
     Outgoing {
@@ -26,6 +39,11 @@ fn out(to: Option<u32>, kind: MessageKind, prefix: Prefix, body: &[u8], cells: u
 }
 
 impl CooperativePerception {
+    /// This CAV's own body in its sensor frame, with the margin.
+    fn own_footprint(&self) -> OrientedBox {
+        footprint_at(slammot_algos::Pose2::IDENTITY, self.own_size_m[0], self.own_size_m[1])
+    }
+
     /// A new frame: open the policy's exchange (broadcast payload, request or direct ask) and,
     /// as ego, keep the frame for its fusion deadline.
     pub fn open(&mut self, frame: &Frame) -> Vec<Outgoing> {
@@ -168,7 +186,16 @@ impl CooperativePerception {
         let msg = if *round == 0 {
             let body = match self.policy.reply(&view) {
                 Some(Reply::MatchScore(s)) => [&[0u8][..], &s.to_le_bytes()].concat(),
-                Some(Reply::DynamicMask(m)) => [&[1u8][..], &codec::encode_mask(&m)].concat(),
+                Some(Reply::DynamicMask(mut m)) => {
+                    // This CAV's own body is no news to the ego; its size goes with the mask so
+                    // the ego can leave it out of its own mask too.
+                    m.clear_inside(&self.grid(), &self.own_footprint());
+                    let mut w = codec::Writer { buf: vec![1u8] };
+                    w.f32(self.own_size_m[0] as f32);
+                    w.f32(self.own_size_m[1] as f32);
+                    w.buf.extend_from_slice(&codec::encode_mask(&m));
+                    w.buf
+                }
                 None => return Ok(Vec::new()),
             };
             Some(out(Some(ego), MessageKind::PerceptionReply, answer, &body, 0))
@@ -183,19 +210,31 @@ impl CooperativePerception {
         let g = self.grid();
         let Some(pending) = self.state.pending.get_mut(&prefix.ego_stamp_ns) else { return Ok(()) };
         let (tag, rest) = body.split_first().ok_or("empty reply")?;
-        let reply = match tag {
-            0 => Reply::MatchScore(codec::Reader::new(rest).f64().map_err(|e| e.to_string())?),
+        let sender_in_ego = pending.frame.believed.between(&prefix.sender_pose);
+        let (reply, footprint) = match tag {
+            0 => {
+                let score = codec::Reader::new(rest).f64().map_err(|e| e.to_string())?;
+                (Reply::MatchScore(score), None)
+            }
             1 => {
-                let mask = codec::decode_mask(rest).map_err(|e| e.to_string())?;
+                let mut r = codec::Reader::new(rest);
+                let size_m =
+                    [r.f32().map_err(|e| e.to_string())?, r.f32().map_err(|e| e.to_string())?];
+                if !size_m.iter().all(|v| v.is_finite() && (0.0..=MAX_VEHICLE_SIZE_M).contains(v)) {
+                    return Err(format!("vehicle size {size_m:?} m is not plausible"));
+                }
+                let mask = codec::decode_mask(r.take(r.remaining()).map_err(|e| e.to_string())?)
+                    .map_err(|e| e.to_string())?;
                 if mask.rows != g.rows() || mask.cols != g.cols() {
                     return Err("mask does not match the grid".into());
                 }
-                let sender_in_ego = pending.frame.believed.between(&prefix.sender_pose);
-                Reply::DynamicMask(warp_mask(&g, &mask, &g, &sender_in_ego))
+                let [l, w] = size_m.map(f64::from);
+                let footprint = footprint_at(sender_in_ego, l, w);
+                (Reply::DynamicMask(warp_mask(&g, &mask, &g, &sender_in_ego)), Some(footprint))
             }
             t => return Err(format!("unknown reply tag {t}")),
         };
-        pending.replies.push((sender, reply));
+        pending.replies.push((sender, reply, footprint));
         Ok(())
     }
 
@@ -237,14 +276,36 @@ impl CooperativePerception {
         let Some(p) = self.state.pending.get(&stamp_ns) else { return Vec::new() };
         let fe = &p.frame.front_end;
         let g = self.grid();
+        // The cooperating vehicles' own bodies (this one's and every replier's) are left out of
+        // every dynamic mask: complementarity is about the other objects.
+        let bodies: Vec<OrientedBox> = std::iter::once(self.own_footprint())
+            .chain(p.replies.iter().filter_map(|(_, _, f)| *f))
+            .collect();
+        let without_bodies = |m: &BinaryMask| {
+            let mut m = m.clone();
+            for b in &bodies {
+                m.clear_inside(&g, b);
+            }
+            m
+        };
+        let dynamic = without_bodies(&fe.dynamic);
         let view = EgoView {
             grid: &g,
             confidence: &fe.confidence,
-            dynamic: &fe.dynamic,
+            dynamic: &dynamic,
             request: &fe.request,
         };
-        let candidates: Vec<Candidate> =
-            p.replies.iter().map(|(id, r)| Candidate { id: *id, reply: Some(r.clone()) }).collect();
+        let candidates: Vec<Candidate> = p
+            .replies
+            .iter()
+            .map(|(id, r, _)| {
+                let reply = match r {
+                    Reply::DynamicMask(m) => Reply::DynamicMask(without_bodies(m)),
+                    other => other.clone(),
+                };
+                Candidate { id: *id, reply: Some(reply) }
+            })
+            .collect();
         let prefix =
             Prefix { target: BROADCAST, ego_stamp_ns: stamp_ns, sender_pose: p.frame.believed };
         self.policy

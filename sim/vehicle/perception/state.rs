@@ -43,8 +43,9 @@ pub struct Received {
 #[derive(Debug, Clone)]
 pub struct EgoFrame {
     pub frame: Frame,
-    /// First-round replies: sender and reply (masks already warped into the ego grid).
-    pub replies: Vec<(u32, Reply)>,
+    /// First-round replies: sender, reply (masks already warped into the ego grid) and, with a
+    /// mask, the sender's body in the ego frame.
+    pub replies: Vec<(u32, Reply, Option<slammot_algos::OrientedBox>)>,
     /// Data addressed to this frame, by sender.
     pub received: BTreeMap<u32, Received>,
 }
