@@ -72,7 +72,8 @@ impl ScenarioRunner {
             .zip(runs)
             .find_map(|(s, (spec, _))| s.as_ref().ok().map(|s| (s, spec)))
         else {
-            return scenarios.into_iter().map(|s| s.map(|_| Metrics::new())).collect();
+            // No scenario of the group loads (a group key exists only for loadable ones).
+            return scenarios.into_iter().map(|s| Err(s.err().unwrap_or_default())).collect();
         };
         let local = match LocalProducts::new(first, spec.seed, true) {
             Ok(l) => l,
