@@ -6,10 +6,11 @@ use super::driver::Sim;
 use super::evaluation::scored;
 use super::events::Event;
 use super::handlers::Ctx;
+use super::sinks::FrameEvent;
 use crate::kernel::SimTime;
 use crate::protocol::Envelope;
 use crate::vehicle::{DetectionEstimate, Estimate, StackOutput};
-use slammot_algos::OrientedBox;
+use slammot_algos::{OrientedBox, Pose2};
 
 /// Ground-truth ids of parked cars start here (moving vehicles use their index).
 pub const PARKED_ID_BASE: u32 = 1_000_000;
@@ -83,8 +84,8 @@ impl Sim<'_> {
             .collect()
     }
 
-    /// Judges the detections of ego `cav`'s frame against ground truth and hands them to the
-    /// recording and the snapshot.
+    /// Judges the detections of ego `cav`'s frame against ground truth and hands the frame to the
+    /// output sinks.
     fn evaluate_detections(&mut self, cav: usize, est: DetectionEstimate) {
         let t = SimTime(est.stamp_ns);
         let Some(pose) = self.world.state(self.cavs[cav].vehicle, t).map(|s| s.pose) else {
@@ -95,15 +96,27 @@ impl Sim<'_> {
         if !self.sinks.is_empty() {
             let world: Vec<(OrientedBox, f64)> =
                 dets.iter().map(|(b, s)| (b.transformed(&pose), *s)).collect();
+            let ground_truth: Vec<OrientedBox> = gt.iter().map(|(_, b)| *b).collect();
+            let cavs: Vec<(u32, Pose2)> = (self.cavs.iter().enumerate())
+                .filter_map(|(i, c)| Some((i as u32, self.world.state(c.vehicle, t)?.pose)))
+                .collect();
+            let event = FrameEvent {
+                t,
+                cav,
+                name: &self.cavs[cav].name,
+                ego_pose: pose,
+                cloud: &est.cloud,
+                detections: &world,
+                ground_truth: &ground_truth,
+                fused_from: &est.fused_from,
+                cavs: &cavs,
+            };
             for sink in &mut self.sinks {
-                if let Err(e) = sink.detections(t, &self.cavs[cav].name, &world) {
+                if let Err(e) = sink.frame(&event) {
                     self.log.record(t, u64::MAX, format!("recording failed: {e}"));
                 }
             }
         }
         self.eval.frame(cav as u32, est.stamp_ns, pose, &dets, gt, est.fused_from);
-        if self.stacks.iter().position(|s| s.is_ego()) == Some(cav) {
-            self.maybe_snapshot(cav, t, &est.cloud, &dets);
-        }
     }
 }

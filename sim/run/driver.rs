@@ -6,7 +6,7 @@ use super::evaluation::Evaluation;
 use super::events::Event;
 use super::outcomes::Outcomes;
 use super::radio::RadioGeometry;
-use super::sinks::{KittiScans, RecordingSink, Sink};
+use super::sinks::{BevSnapshot, KittiScans, RecordingSink, Sink};
 use super::tallies::{SensorLog, Tallies};
 use crate::config::SectionError;
 use crate::kernel::{
@@ -187,8 +187,6 @@ pub(super) struct Sim<'a> {
     pub sensor_log: SensorLog,
     /// Recording and scan exports (see [`super::sinks`]).
     pub sinks: Vec<Box<dyn Sink>>,
-    /// BEV snapshot of the first ego frame past the middle of the run.
-    pub snapshot: Option<slammot_reports::plot::BevScene>,
     pub end: SimTime,
     /// The first error a handler met; the loop stops on it.
     pub failure: Option<RunError>,
@@ -238,6 +236,13 @@ impl<'a> Sim<'a> {
         if let Some(dir) = opts.out_dir.as_ref().filter(|_| scn.output.kitti_scans) {
             sinks.push(Box::new(KittiScans::new(dir.join("kitti"))));
         }
+        let first_ego = stacks.iter().position(|s| s.is_ego());
+        if let (Some(dir), Some(ego)) =
+            (opts.out_dir.as_ref().filter(|_| scn.output.run_plots), first_ego)
+        {
+            let middle = SimTime(SimDuration::from_secs_f64(scn.scenario.duration_s).0 / 2);
+            sinks.push(Box::new(BevSnapshot::new(ego, middle, dir.join("plots"))));
+        }
         let sim = Sim {
             scn,
             world,
@@ -256,7 +261,6 @@ impl<'a> Sim<'a> {
             outcomes: Outcomes::default(),
             sensor_log: SensorLog::default(),
             sinks,
-            snapshot: None,
             end: SimTime::ZERO + SimDuration::from_secs_f64(scn.scenario.duration_s),
             failure: None,
         };

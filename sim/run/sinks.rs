@@ -5,7 +5,7 @@
 //! ```text
 //!  run --sweep(t, cav, frames, cloud)-->  +--> RecordingSink (foxglove MCAP)
 //!      --vehicles(t, world)----------->   +--> KittiScans (kitti/<cav>/<n>.bin)
-//!      --detections(t, cav, boxes)---->   +--> ...
+//!      --frame(ego frame, evaluated)-->   +--> BevSnapshot (plots/bev_snapshot)
 //!      --finish()------------------->
 //! ```
 
@@ -13,8 +13,9 @@ use super::error::{rec_err, RunError};
 use crate::kernel::SimTime;
 use crate::record::Recorder;
 use crate::world::World;
-use slammot_algos::{OrientedBox, PointCloud, Pose3};
+use slammot_algos::{OrientedBox, PointCloud, Pose2, Pose3};
 use slammot_reports::export::write_kitti_bin;
+use slammot_reports::plot::{plot_bev_snapshot, BevScene, BevVehicle};
 use std::path::{Path, PathBuf};
 
 /// A sweep of a CAV as the sinks see it.
@@ -29,6 +30,24 @@ pub struct SweepEvent<'a> {
     pub cloud: &'a PointCloud,
 }
 
+/// An evaluated ego frame as the sinks see it (world coordinates).
+pub struct FrameEvent<'a> {
+    pub t: SimTime,
+    /// Ego CAV index and name.
+    pub cav: usize,
+    pub name: &'a str,
+    /// The ego's true pose at the sweep start.
+    pub ego_pose: Pose2,
+    /// The frame's own sweep (ego sensor frame).
+    pub cloud: &'a PointCloud,
+    pub detections: &'a [(OrientedBox, f64)],
+    pub ground_truth: &'a [OrientedBox],
+    /// Neighbours whose data was fused.
+    pub fused_from: &'a [u32],
+    /// Every CAV present: index and true pose.
+    pub cavs: &'a [(u32, Pose2)],
+}
+
 /// Receives the run's events for an output. Errors stop the run (outputs already written stay).
 pub trait Sink: Send {
     fn sweep(&mut self, _e: &SweepEvent<'_>) -> Result<(), RunError> {
@@ -38,13 +57,8 @@ pub trait Sink: Send {
     fn vehicles(&mut self, _t: SimTime, _world: &World) -> Result<(), RunError> {
         Ok(())
     }
-    /// Detections of ego `name` in world coordinates, with scores.
-    fn detections(
-        &mut self,
-        _t: SimTime,
-        _name: &str,
-        _boxes: &[(OrientedBox, f64)],
-    ) -> Result<(), RunError> {
+    /// An evaluated ego frame.
+    fn frame(&mut self, _e: &FrameEvent<'_>) -> Result<(), RunError> {
         Ok(())
     }
     /// The run ended: flush and close.
@@ -85,14 +99,9 @@ impl Sink for RecordingSink {
         super::tallies::record_vehicles(&mut self.recorder, world, t).map_err(rec_err)
     }
 
-    fn detections(
-        &mut self,
-        t: SimTime,
-        name: &str,
-        boxes: &[(OrientedBox, f64)],
-    ) -> Result<(), RunError> {
-        let topic = format!("/cav/{name}/detections");
-        self.recorder.detections(t.0, &topic, boxes).map_err(rec_err)
+    fn frame(&mut self, e: &FrameEvent<'_>) -> Result<(), RunError> {
+        let topic = format!("/cav/{}/detections", e.name);
+        self.recorder.detections(e.t.0, &topic, e.detections).map_err(rec_err)
     }
 
     fn finish(self: Box<Self>) -> Result<(), RunError> {
@@ -129,5 +138,63 @@ impl Sink for KittiScans {
             err: std::io::Error::other(err.to_string()),
         })?;
         super::files::write_file_at(&path, &buf)
+    }
+}
+
+/// Every this many points of the ego sweep are drawn in the snapshot.
+const SNAPSHOT_POINT_STRIDE: usize = 4;
+
+/// `plots/bev_snapshot.{png,svg}`: the first frame of ego `cav` from `from` on (the middle of the
+/// run): its points, ground truth, detections and the links it fused.
+pub struct BevSnapshot {
+    cav: usize,
+    from: SimTime,
+    plots_dir: PathBuf,
+    scene: Option<BevScene>,
+}
+
+impl BevSnapshot {
+    pub fn new(cav: usize, from: SimTime, plots_dir: PathBuf) -> Self {
+        Self { cav, from, plots_dir, scene: None }
+    }
+}
+
+impl Sink for BevSnapshot {
+    fn frame(&mut self, e: &FrameEvent<'_>) -> Result<(), RunError> {
+        if self.scene.is_some() || e.cav != self.cav || e.t < self.from {
+            return Ok(());
+        }
+        let pose = e.ego_pose;
+        let points_xy_m = (e.cloud.points.iter().step_by(SNAPSHOT_POINT_STRIDE))
+            .map(|p| pose.transform_point([f64::from(p.x_m), f64::from(p.y_m)]))
+            .collect();
+        let vehicles = (e.cavs.iter())
+            .map(|&(id, pose)| BevVehicle { id, pose, is_ego: id as usize == e.cav })
+            .collect();
+        self.scene = Some(BevScene {
+            title: format!(
+                "{} at t = {:.1} s ({} fused)",
+                e.name,
+                e.t.as_secs_f64(),
+                e.fused_from.len()
+            ),
+            points_xy_m,
+            ground_truth: e.ground_truth.to_vec(),
+            detections: e.detections.iter().map(|(b, _)| *b).collect(),
+            vehicles,
+            links: e.fused_from.iter().map(|&n| (n, e.cav as u32)).collect(),
+            view: Some(([pose.x_m, pose.y_m], 55.0)),
+        });
+        Ok(())
+    }
+
+    fn finish(self: Box<Self>) -> Result<(), RunError> {
+        let Some(scene) = &self.scene else { return Ok(()) };
+        let dir = &self.plots_dir;
+        std::fs::create_dir_all(dir).map_err(|err| RunError::Io { path: dir.clone(), err })?;
+        plot_bev_snapshot(scene, &dir.join("bev_snapshot")).map(|_| ()).map_err(|e| RunError::Io {
+            path: dir.clone(),
+            err: std::io::Error::other(e.to_string()),
+        })
     }
 }
