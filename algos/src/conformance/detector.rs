@@ -3,11 +3,11 @@
 //! (a map computed locally), C in [0, 1], D = C > threshold, N = 1 - C, boxes with scores in
 //! [0, 1].
 
-use super::fixtures::{lidar, scene, scene_boxes};
+use super::fixtures::{lidar, scattered_points, scene, scene_boxes};
 use crate::bev::FeatureMap;
-use crate::geometry::{LidarPoint, PointCloud, Pose2};
+use crate::geometry::{PointCloud, Pose2};
 use crate::perception::{BevDetector, Detection, FrontEnd};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 /// The sweeps of the checks: the scene's agents' (the empty one included), one from a pose
@@ -17,15 +17,7 @@ pub fn clouds() -> Vec<PointCloud> {
         std::iter::once(&scene().ego).chain(&scene().neighbours).map(|a| a.cloud.clone()).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     out.push(lidar().scan(&Pose2::new(2.0, 14.0, -2.2), &scene_boxes(), &mut rng));
-    let points = (0..5000)
-        .map(|_| LidarPoint {
-            x_m: rng.gen_range(-300.0..300.0),
-            y_m: rng.gen_range(-300.0..300.0),
-            z_m: rng.gen_range(-3.0..5.0),
-            intensity: rng.gen_range(0.0..1.0),
-            time_offset_s: rng.gen_range(0.0..0.1),
-        })
-        .collect();
+    let points = scattered_points(&mut rng, 5000);
     out.push(PointCloud { stamp_ns: 7, points });
     out
 }

@@ -48,6 +48,20 @@ pub struct Scene {
 }
 
 /// Building, a car it hides from the ego, cars in the open, a long wall.
+/// `n` points scattered far beyond any grid (±300 m, -3..5 m high), drawn from `rng`: what a
+/// stage must survive without a structure to hold on to.
+pub fn scattered_points(rng: &mut ChaCha8Rng, n: usize) -> Vec<crate::geometry::LidarPoint> {
+    (0..n)
+        .map(|_| crate::geometry::LidarPoint {
+            x_m: rng.gen_range(-300.0..300.0),
+            y_m: rng.gen_range(-300.0..300.0),
+            z_m: rng.gen_range(-3.0..5.0),
+            intensity: rng.gen_range(0.0..1.0),
+            time_offset_s: rng.gen_range(0.0..0.1),
+        })
+        .collect()
+}
+
 pub fn scene_boxes() -> Vec<SceneBox> {
     vec![
         wall(OrientedBox::new(10.0, 0.0, 0.0, 6.0, 4.0), 8.0),

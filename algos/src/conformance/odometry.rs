@@ -8,10 +8,10 @@
 //! far out of range, points with NaN and infinite coordinates, a relative-pose prior, no
 //! prior, and a sweep repeating the previous stamp.
 
-use crate::geometry::{LidarPoint, OrientedBox, PointCloud, Pose2, Se3};
+use crate::geometry::{OrientedBox, PointCloud, Pose2, Se3};
 use crate::perception::synthetic::{car, wall, SceneBox, SyntheticLidar};
 use crate::slam::odometry::{MotionPrior, Odometry, OdometryEstimate};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::sync::OnceLock;
 
@@ -59,15 +59,7 @@ fn drive_sweep(k: u64) -> PointCloud {
 
 fn scattered(stamp_ns: u64) -> PointCloud {
     let mut rng = ChaCha8Rng::seed_from_u64(stamp_ns);
-    let points = (0..3000)
-        .map(|_| LidarPoint {
-            x_m: rng.gen_range(-300.0..300.0),
-            y_m: rng.gen_range(-300.0..300.0),
-            z_m: rng.gen_range(-3.0..5.0),
-            intensity: rng.gen_range(0.0..1.0),
-            time_offset_s: rng.gen_range(0.0..0.1),
-        })
-        .collect();
+    let points = super::fixtures::scattered_points(&mut rng, 3000);
     PointCloud { stamp_ns, points }
 }
 

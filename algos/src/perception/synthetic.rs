@@ -106,6 +106,30 @@ impl SyntheticLidar {
         (best.1 >= 0.0).then_some((ds, best.0, best.1))
     }
 
+    /// The return of the beam at elevation `el` and azimuth step `az` from `pose`, with range
+    /// noise drawn from `rng` (one draw per return) and its firing time `time_s`.
+    #[allow(clippy::too_many_arguments)]
+    fn point(
+        &self,
+        pose: &Pose2,
+        el: f64,
+        az: usize,
+        scene: &[SceneBox],
+        noise: Option<Normal<f64>>,
+        time_s: f64,
+        rng: &mut impl Rng,
+    ) -> Option<LidarPoint> {
+        let (ds, range_m, intensity) = self.cast(pose, el, az, scene)?;
+        let t = range_m + noise.map_or(0.0, |n| n.sample(rng));
+        Some(LidarPoint {
+            x_m: (t * ds[0]) as f32,
+            y_m: (t * ds[1]) as f32,
+            z_m: (t * ds[2]) as f32,
+            intensity,
+            time_offset_s: time_s as f32,
+        })
+    }
+
     /// One sweep from a sensor at `pose` (world frame), points in the sensor frame.
     pub fn scan(&self, pose: &Pose2, scene: &[SceneBox], rng: &mut impl Rng) -> PointCloud {
         let noise = Normal::new(0.0, self.range_noise_m.max(0.0)).ok();
@@ -113,17 +137,7 @@ impl SyntheticLidar {
         for ch in 0..self.channels {
             let el = self.elevation_rad(ch);
             for az in 0..self.azimuth_steps {
-                let Some((ds, range_m, intensity)) = self.cast(pose, el, az, scene) else {
-                    continue;
-                };
-                let t = range_m + noise.map_or(0.0, |n| n.sample(rng));
-                points.push(LidarPoint {
-                    x_m: (t * ds[0]) as f32,
-                    y_m: (t * ds[1]) as f32,
-                    z_m: (t * ds[2]) as f32,
-                    intensity,
-                    time_offset_s: 0.0,
-                });
+                points.extend(self.point(pose, el, az, scene, noise, 0.0, rng));
             }
         }
         PointCloud { stamp_ns: 0, points }
@@ -148,17 +162,7 @@ impl SyntheticLidar {
             let time_s = az as f64 / self.azimuth_steps as f64 * sweep_s;
             let pose = pose_at(time_s);
             for &el in &elevations {
-                let Some((ds, range_m, intensity)) = self.cast(&pose, el, az, scene) else {
-                    continue;
-                };
-                let t = range_m + noise.map_or(0.0, |n| n.sample(rng));
-                points.push(LidarPoint {
-                    x_m: (t * ds[0]) as f32,
-                    y_m: (t * ds[1]) as f32,
-                    z_m: (t * ds[2]) as f32,
-                    intensity,
-                    time_offset_s: time_s as f32,
-                });
+                points.extend(self.point(&pose, el, az, scene, noise, time_s, rng));
             }
         }
         PointCloud { stamp_ns: 0, points }
