@@ -24,7 +24,13 @@ fn main() -> Result<(), BoxError> {
         .and_then(|v| v.parse().ok())
         .unwrap_or(DURATION_S);
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/intersection.toml");
-    let source = std::fs::read_to_string(path)?
+    let bundled = std::fs::read_to_string(path)?;
+    for line in ["duration_s = 20.0", "seeds = [1, 2]"] {
+        if !bundled.contains(line) {
+            return Err(format!("{path} no longer has the line `{line}` this bench edits").into());
+        }
+    }
+    let source = bundled
         .replace("duration_s = 20.0", &format!("duration_s = {duration_s:.1}"))
         .replace("seeds = [1, 2]", "seeds = [1]");
     let scn = parse_scenario_with_overrides(&source, path, &[])?;

@@ -449,16 +449,22 @@ fn failed_runs_are_recorded_and_the_rest_complete() {
     assert_eq!((retry.calls.load(Ordering::SeqCst), s.ok), (2, 36));
 }
 
-/// A runner whose runs of one seed form a group: records the order in which groups run and
-/// finish, and runs each group through the default `run_group`.
+/// A runner whose runs of one seed form a group: records each group call and the runs in it, and
+/// runs a group's runs one after the other.
 struct GroupedRunner {
     inner: FakeRunner,
     events: std::sync::Mutex<Vec<String>>,
 }
 
+impl GroupedRunner {
+    fn log(&self, e: String) {
+        self.events.lock().unwrap_or_else(|e| e.into_inner()).push(e);
+    }
+}
+
 impl Runner for GroupedRunner {
     fn run(&self, spec: &RunSpec, run_dir: &Path) -> Result<Metrics, String> {
-        self.events.lock().unwrap_or_else(|e| e.into_inner()).push(format!("run s{}", spec.seed));
+        self.log(format!("run s{}", spec.seed));
         self.inner.run(spec, run_dir)
     }
 
@@ -466,8 +472,12 @@ impl Runner for GroupedRunner {
         Some(format!("s{}", spec.seed))
     }
 
-    fn group_done(&self, key: &str) {
-        self.events.lock().unwrap_or_else(|e| e.into_inner()).push(format!("done {key}"));
+    fn run_group(&self, runs: &[(&RunSpec, PathBuf)]) -> Vec<Result<Metrics, String>> {
+        let key = runs.first().map(|(s, _)| format!("s{}", s.seed)).unwrap_or_default();
+        self.log(format!("start {key}"));
+        let out = runs.iter().map(|(spec, dir)| self.run(spec, dir)).collect();
+        self.log(format!("done {key}"));
+        out
     }
 }
 
@@ -481,27 +491,29 @@ fn grouped_runs_give_the_ungrouped_table_and_groups_run_one_at_a_time() {
     let s = execute(&plan, &grouped, dir.path(), &opts(2)).unwrap_or_else(|e| panic!("{e}"));
     assert!(read(&s.results_csv) == want, "grouped results.csv differs from the ungrouped one");
     let events = grouped.events.into_inner().unwrap_or_else(|e| e.into_inner());
-    // Every run of a group comes before the group's `done`, and no run of another group between.
-    let mut seen_done = std::collections::BTreeSet::new();
-    let mut current: Option<String> = None;
+    // One call per group; only that group's runs inside it; every run in some group.
+    let mut groups = std::collections::BTreeSet::new();
+    let mut current: Option<&str> = None;
+    let mut runs = 0;
     for e in &events {
         match e.split_once(' ') {
-            Some(("run", k)) => {
-                assert!(!seen_done.contains(k), "run of {k} after its group was done: {events:?}");
+            Some(("start", k)) => {
                 assert!(
-                    current.as_deref().is_none_or(|c| c == k),
-                    "groups interleaved: {events:?}"
+                    current.is_none() && groups.insert(k),
+                    "group {k} again or nested: {events:?}"
                 );
-                current = Some(k.to_string());
+                current = Some(k);
+            }
+            Some(("run", k)) => {
+                assert_eq!(current, Some(k), "run outside its group: {events:?}");
+                runs += 1;
             }
             Some(("done", k)) => {
-                assert_eq!(current.as_deref(), Some(k), "{events:?}");
-                seen_done.insert(k.to_string());
-                current = None;
+                assert_eq!(current.take(), Some(k), "{events:?}");
             }
             _ => panic!("unexpected event {e}"),
         }
     }
     let seeds: std::collections::BTreeSet<u64> = plan.runs.iter().map(|r| r.seed).collect();
-    assert_eq!(seen_done.len(), seeds.len(), "one group per seed: {events:?}");
+    assert_eq!((groups.len(), runs), (seeds.len(), plan.runs.len()), "{events:?}");
 }

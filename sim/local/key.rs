@@ -10,11 +10,12 @@ pub const NON_LOCAL_SECTIONS: [&str; 5] = ["perception", "channel", "messages", 
 /// Hex digits of a local key.
 pub const LOCAL_KEY_HEX: usize = 16;
 
-/// The local key of a loaded scenario (overrides applied, defaults filled in) at `seed`.
-pub fn local_key_of(scn: &crate::scenario::Scenario, seed: u64) -> String {
+/// The local key of a loaded scenario (overrides applied, defaults filled in) at `seed`; `None`
+/// when its resolved form does not read back (then the run shares nothing).
+pub fn local_key_of(scn: &crate::scenario::Scenario, seed: u64) -> Option<String> {
     let text = crate::scenario::resolved_toml(scn);
-    let table: toml::Table = toml::from_str(&text).unwrap_or_default();
-    local_key(&table, seed)
+    let table: toml::Table = toml::from_str(&text).ok()?;
+    Some(local_key(&table, seed))
 }
 
 /// The local key of the scenario table `scenario` (overrides applied) at `seed`.

@@ -160,3 +160,73 @@ fn front_end_bytes(f: &FrontEnd) -> usize {
         + f.request.len() * 4
         + f.dynamic.cells.len()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::Rng;
+    use std::cell::Cell;
+
+    /// A "sweep" whose point count is the stream's next draw: shows which stream state made it.
+    fn sweep_from(rng: &mut StreamRng) -> LidarSweep {
+        let mut s = LidarSweep::default();
+        let n = rng.gen_range(1..50usize);
+        s.cloud.points = vec![slammot_algos::LidarPoint::default(); n];
+        s
+    }
+
+    #[test]
+    fn sweeps_come_in_stamp_order_from_the_cav_stream_whoever_asks() {
+        let streams = RngStreams::new(3);
+        let (shared, alone) =
+            (SweepMemo::new(&streams, &[4, 9], true), SweepMemo::new(&streams, &[4, 9], false));
+        let calls = Cell::new(0);
+        let produce = |rng: &mut StreamRng| {
+            calls.set(calls.get() + 1);
+            sweep_from(rng)
+        };
+        let len = |m: &SweepMemo, cav, t| m.get(cav, t, produce).map(|s| s.cloud.len());
+        let first: Vec<_> = [10, 20, 30].iter().map(|&t| len(&shared, 0, t)).collect();
+        // A second run asking for the same stamps gets the same sweeps without producing them.
+        let again: Vec<_> = [10, 20, 30].iter().map(|&t| len(&shared, 0, t)).collect();
+        assert_eq!((first.clone(), calls.get()), (again, 3));
+        // Unshared sweeps are the same (the same stream, in the same order) but not kept.
+        let fresh: Vec<_> = [10, 20, 30].iter().map(|&t| len(&alone, 0, t)).collect();
+        assert_eq!(first, fresh);
+        assert_eq!(len(&alone, 0, 20), None, "a stamp before the last one is refused");
+        assert_eq!(len(&shared, 7, 10), None, "an unknown CAV is refused");
+        // Another CAV has its own stream.
+        assert!(len(&shared, 1, 10).is_some());
+        shared.evict_before(25);
+        assert_eq!(len(&shared, 0, 20), None, "an evicted stamp is not produced again");
+        assert_eq!(len(&shared, 0, 30), first[2]);
+    }
+
+    #[test]
+    fn front_ends_are_computed_once_when_retained() {
+        let calls = Cell::new(0);
+        let compute = || {
+            calls.set(calls.get() + 1);
+            let g = slammot_algos::perception::BevGrid::square_51_2m();
+            FrontEnd {
+                features: slammot_algos::perception::FeatureMap::zeros(g, 1),
+                confidence: Vec::new(),
+                dynamic: slammot_algos::perception::BinaryMask::new(0, 0),
+                request: Vec::new(),
+                detections: Vec::new(),
+            }
+        };
+        let memo = FrontEndMemo::new(true);
+        memo.get(0, 10, compute);
+        memo.get(0, 10, compute);
+        memo.get(1, 10, compute);
+        assert_eq!(calls.get(), 2);
+        memo.evict_before(11);
+        memo.get(0, 10, compute);
+        assert_eq!(calls.get(), 3, "an evicted front end is computed again");
+        let alone = FrontEndMemo::new(false);
+        alone.get(0, 10, compute);
+        alone.get(0, 10, compute);
+        assert_eq!(calls.get(), 5);
+    }
+}

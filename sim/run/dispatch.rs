@@ -59,7 +59,7 @@ impl Sim<'_> {
         &self,
         cav: usize,
         t: SimTime,
-        ego_pose: slammot_algos::Pose2,
+        ego_pose: Pose2,
     ) -> Vec<(u32, OrientedBox)> {
         let ego_vehicle = self.cavs[cav].vehicle;
         let grid = self.stacks[cav].detection_area();

@@ -124,7 +124,7 @@ impl Runner for ScenarioRunner {
             return None;
         }
         // A run whose scenario does not load fails alone (its own error is recorded by `run`).
-        self.scenario(spec).ok().map(|scn| local_key_of(&scn, spec.seed))
+        self.scenario(spec).ok().and_then(|scn| local_key_of(&scn, spec.seed))
     }
 
     fn run_group(&self, runs: &[(&RunSpec, PathBuf)]) -> Vec<Result<Metrics, String>> {

@@ -65,8 +65,6 @@ pub fn build_stacks(
                     state: PerceptionState::default(),
                 },
                 pending_sweep: None,
-                latest_gnss: None,
-                latest_odometry: None,
             }
         })
         .collect()

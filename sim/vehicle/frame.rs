@@ -33,8 +33,8 @@ impl VehicleStack {
                     self.pending_sweep = Some(sweep);
                 }
             }
-            SensorInput::Gnss(fix) => self.latest_gnss = Some(fix),
-            SensorInput::WheelOdometry(sample) => self.latest_odometry = Some(sample),
+            // No stage reads them yet: they are the inputs of the odometry stage to come.
+            SensorInput::Gnss(_) | SensorInput::WheelOdometry(_) => {}
         }
         out
     }

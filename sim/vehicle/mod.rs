@@ -27,7 +27,6 @@ pub mod perception;
 pub use build::{build_stacks, detector, CavSpec};
 pub use io::{DetectionEstimate, Estimate, Outgoing, SensorInput, StackOutput, SweepInput, Timer};
 
-use crate::sensors::{GnssFix, WheelOdometrySample};
 use local::LocalStages;
 use perception::CooperativePerception;
 use slammot_algos::localization::PoseSource;
@@ -42,9 +41,6 @@ pub struct VehicleStack {
     perception: CooperativePerception,
     /// The sweep waiting for its front end.
     pending_sweep: Option<SweepInput>,
-    /// Latest own GNSS fix and odometry sample (inputs of the odometry stage to come).
-    latest_gnss: Option<GnssFix>,
-    latest_odometry: Option<WheelOdometrySample>,
 }
 
 impl VehicleStack {
@@ -55,15 +51,5 @@ impl VehicleStack {
     /// The BEV area the stack detects in (its sensor frame): where its detections are judged.
     pub fn detection_area(&self) -> BevGrid {
         self.perception.grid()
-    }
-
-    /// The name of the pose source (for logs).
-    pub fn pose_source(&self) -> &'static str {
-        self.pose.name()
-    }
-
-    /// The latest own GNSS fix and odometry sample received.
-    pub fn latest_motion(&self) -> (Option<&GnssFix>, Option<&WheelOdometrySample>) {
-        (self.latest_gnss.as_ref(), self.latest_odometry.as_ref())
     }
 }

@@ -48,9 +48,6 @@ pub trait Runner: Sync {
         None
     }
 
-    /// Every run of group `key` has finished: the runner may drop what it kept for it.
-    fn group_done(&self, _key: &str) {}
-
     /// Runs the runs of one group (each with its empty folder), in the engine's thread pool;
     /// results in the order of `runs`. The default runs them in parallel with [`Runner::run`].
     /// A runner may instead move them in lockstep (the simulator does, so that what the runs
@@ -255,7 +252,7 @@ pub fn execute(
                 tell(SweepProgress { todo: todo.len(), done, skipped, failed });
             }
         };
-        let Some(key) = key else {
+        if key.is_none() {
             // Runs that share nothing: each on its own, cancellable between runs.
             outcomes.extend(pool.install(|| {
                 runs.par_iter()
@@ -272,7 +269,7 @@ pub fn execute(
                     .collect::<Vec<_>>()
             }));
             continue;
-        };
+        }
         let mut dirs = Vec::with_capacity(runs.len());
         for spec in &runs {
             dirs.push((*spec, clean_dir(spec, out)?));
@@ -283,7 +280,6 @@ pub fn execute(
             count(&status);
             outcomes.push(Some(status));
         }
-        runner.group_done(&key);
     }
     let mut executed = 0;
     for outcome in outcomes.into_iter().flatten() {

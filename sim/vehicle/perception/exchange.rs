@@ -2,7 +2,7 @@
 //! the ego selects, and how arriving data is stored for fusion.
 
 use super::state::{Content, EgoFrame, Frame, Received};
-use super::{CooperativePerception, Exchange};
+use super::{footprint_at, CooperativePerception, Exchange};
 use crate::protocol::perception::{self as wire, Prefix, BROADCAST};
 use crate::protocol::{Envelope, MessageKind};
 use crate::vehicle::io::Outgoing;
@@ -19,15 +19,6 @@ const REQUEST_MEMORY_NS: u64 = 1_000_000_000;
 /// Largest vehicle length or width a reply may claim [m].
 const MAX_VEHICLE_SIZE_M: f32 = 30.0;
 
-/// Margin added to a vehicle's length and width when its body is left out of a mask [m] (box
-/// fits and the mask's cells reach about a cell beyond the body on each side).
-const BODY_MARGIN_M: f64 = 1.0;
-
-/// The body of a vehicle of length `l` and width `w` [m] at `pose`, with the margin.
-fn footprint_at(pose: slammot_algos::Pose2, l: f64, w: f64) -> OrientedBox {
-    OrientedBox::new(pose.x_m, pose.y_m, pose.yaw_rad, l + BODY_MARGIN_M, w + BODY_MARGIN_M)
-}
-
 fn out(to: Option<u32>, kind: MessageKind, prefix: Prefix, body: &[u8], cells: u64) -> Outgoing {
     Outgoing {
         to,
@@ -39,11 +30,6 @@ fn out(to: Option<u32>, kind: MessageKind, prefix: Prefix, body: &[u8], cells: u
 }
 
 impl CooperativePerception {
-    /// This CAV's own body in its sensor frame, with the margin.
-    fn own_footprint(&self) -> OrientedBox {
-        footprint_at(slammot_algos::Pose2::IDENTITY, self.own_size_m[0], self.own_size_m[1])
-    }
-
     /// A new frame: open the policy's exchange (broadcast payload, request or direct ask) and,
     /// as ego, keep the frame for its fusion deadline.
     pub fn open(&mut self, frame: &Frame) -> Vec<Outgoing> {

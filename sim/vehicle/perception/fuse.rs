@@ -8,7 +8,7 @@ use slammot_algos::perception::fusion::{
     fuse_boxes, fuse_received, merge_clouds, Received as FusionInput,
 };
 use slammot_algos::perception::{BevDetector, Detection};
-use slammot_algos::{OrientedBox, PointCloud, Pose2};
+use slammot_algos::{PointCloud, Pose2};
 
 impl CooperativePerception {
     /// As ego, at the fusion deadline of frame `stamp_ns`: fuse what arrived, decode.
@@ -69,8 +69,7 @@ impl CooperativePerception {
         }
         // Neighbours see the ego vehicle itself; a vehicle knows its own footprint and drops
         // detections centred on it.
-        let [l, w] = self.own_size_m;
-        let own = OrientedBox::new(0.0, 0.0, 0.0, l + 1.0, w + 1.0);
+        let own = self.own_footprint();
         dets.retain(|d| !own.contains([d.bbox.x_m, d.bbox.y_m]));
         dets
     }

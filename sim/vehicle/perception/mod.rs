@@ -22,8 +22,18 @@ use crate::config::PerceptionConfig;
 use slammot_algos::perception::fusion::FeatureFusion;
 use slammot_algos::perception::selection::{Handshake, SelectionPolicy};
 use slammot_algos::perception::{BevGrid, ClassicalBevDetector};
+use slammot_algos::OrientedBox;
 use state::PerceptionState;
 use std::sync::Arc;
+
+/// Margin added to a vehicle's length and width when its body is left out of a mask [m] (box
+/// fits and the mask's cells reach about a cell beyond the body on each side).
+const BODY_MARGIN_M: f64 = 1.0;
+
+/// The body of a vehicle of length `l` and width `w` [m] at `pose`, with the margin.
+fn footprint_at(pose: slammot_algos::Pose2, l: f64, w: f64) -> OrientedBox {
+    OrientedBox::new(pose.x_m, pose.y_m, pose.yaw_rad, l + BODY_MARGIN_M, w + BODY_MARGIN_M)
+}
 
 /// How a policy's messages flow.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -67,6 +77,11 @@ impl CooperativePerception {
             (Handshake::None, true) => Exchange::Direct,
             _ => Exchange::Handshake,
         }
+    }
+
+    /// This CAV's own body in its sensor frame, with the margin.
+    fn own_footprint(&self) -> OrientedBox {
+        footprint_at(slammot_algos::Pose2::IDENTITY, self.own_size_m[0], self.own_size_m[1])
     }
 
     pub fn grid(&self) -> BevGrid {
