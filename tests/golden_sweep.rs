@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const COLUMNS: [&str; 10] = [
+const COLUMNS: [&str; 12] = [
     "series",
     "perception.budget",
     "channel.model",
@@ -19,6 +19,8 @@ const COLUMNS: [&str; 10] = [
     "commvol_ego_log2",
     "beacon_delivery_ratio",
     "features_delivery_ratio",
+    "odom_ate_rmse_m",
+    "odom_ate_se2_rmse_m",
 ];
 /// Columns that are labels, copied as text; the others are numbers written at 4 decimals.
 const LABELS: usize = 4;

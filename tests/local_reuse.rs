@@ -1,7 +1,7 @@
 //! Local products and the run seed:
 //! - `slammot sweep` (runs of one seed and scene share their LiDAR sweeps and front ends) and
 //!   `slammot sweep --no-reuse` (every run from scratch) write byte-identical `results.csv` and
-//!   per-run files on the golden sweep (the bundled intersection cut to 2 s: none, full, ce at
+//!   per-run files (odometry included) on the golden sweep (the bundled intersection cut to 2 s: none, full, ce at
 //!   two budgets, ideal and 802.11p radio);
 //! - the run seed, not `scenario.seed`, drives the traffic: `--seed 7` and `--seed 8` give
 //!   different `ground_truth.csv` on the bundled intersection.
@@ -51,13 +51,20 @@ fn shared_local_products_give_the_results_of_runs_from_scratch() -> Result<(), B
     for run in std::fs::read_dir(reuse.join("runs"))? {
         let run = run?.path();
         let name = run.file_name().ok_or("run folder")?;
-        for f in ["metrics.csv", "detections.csv", "lidar.csv", "events.csv"] {
+        for f in [
+            "metrics.csv",
+            "detections.csv",
+            "lidar.csv",
+            "events.csv",
+            "odometry.csv",
+            "tum/cav_w_odom.txt",
+        ] {
             let other = scratch.join("runs").join(name).join(f);
             assert_eq!(std::fs::read(run.join(f))?, std::fs::read(&other)?, "{}", other.display());
             compared += 1;
         }
     }
-    assert_eq!(compared, 8 * 4, "every run of the golden sweep compared");
+    assert_eq!(compared, 8 * 6, "every run of the golden sweep compared");
     Ok(())
 }
 

@@ -1,12 +1,13 @@
-//! Local products: what a CAV computes from its own sensors alone (its LiDAR sweeps and the
-//! single-vehicle front end of each), and the world they are computed in. They are a pure
+//! Local products: what a CAV computes from its own sensors alone (its LiDAR sweeps, the
+//! single-vehicle front end of each, its odometry), and the world they are computed in. They are a pure
 //! function of the scenario without its policy, budget and channel keys, the seed and the CAV
 //! ([`LocalKey`]), so the runs of a sweep that share a key share them.
 //!
 //! ```text
 //!  scenario (minus [perception] [channel] [messages] [output] [sweep]) + seed --> LocalKey
 //!                                                                                   |
-//!  LocalProducts { world, index, sweeps: per CAV, in stamp order; front ends: per (CAV, stamp) }
+//!  LocalProducts { world, index, sweeps: per CAV, in stamp order; front ends: per (CAV, stamp);
+//!                  odometry: one stage per CAV, fed in stamp order }
 //!      ^ shared (Arc) by every run of the key              computed once, on first demand
 //! ```
 //!
@@ -17,9 +18,11 @@
 
 mod key;
 mod memo;
+mod odometry;
 
 pub use key::{local_key, local_key_of, LOCAL_KEY_HEX, NON_LOCAL_SECTIONS};
 pub use memo::{FrontEndMemo, SweepMemo, SweepProduct};
+pub use odometry::OdometryMemo;
 
 use crate::kernel::RngStreams;
 use crate::scenario::Scenario;
@@ -35,6 +38,8 @@ pub struct LocalProducts {
     pub index: StaticIndex,
     pub sweeps: SweepMemo,
     pub front_ends: Arc<FrontEndMemo>,
+    /// Every CAV's odometry, when `[slam] odometry` names one.
+    pub odometry: Option<Arc<OdometryMemo>>,
 }
 
 /// Why local products could not be built.
@@ -54,17 +59,27 @@ impl LocalProducts {
         let index = StaticIndex::new(world.static_scene())?;
         let streams = RngStreams::new(seed);
         let sweeps = SweepMemo::new(&streams, &world.cav_ids(), retain);
-        Ok(Self { seed, world, index, sweeps, front_ends: Arc::new(FrontEndMemo::new(retain)) })
+        let front_ends = Arc::new(FrontEndMemo::new(retain));
+        let cavs = world.cav_ids().len();
+        let h = scn.sensors.lidar.mount_height_m;
+        let odometry =
+            scn.slam.odometry.map(|kind| Arc::new(OdometryMemo::new(kind, cavs, h, retain)));
+        Ok(Self { seed, world, index, sweeps, front_ends, odometry })
     }
 
     /// Drops the products of sweeps that start before `before_ns`.
     pub fn evict_before(&self, before_ns: u64) {
         self.sweeps.evict_before(before_ns);
         self.front_ends.evict_before(before_ns);
+        if let Some(o) = &self.odometry {
+            o.evict_before(before_ns);
+        }
     }
 
     /// Bytes held by the memoized products (clouds and front ends).
     pub fn retained_bytes(&self) -> usize {
-        self.sweeps.retained_bytes() + self.front_ends.retained_bytes()
+        self.sweeps.retained_bytes()
+            + self.front_ends.retained_bytes()
+            + self.odometry.as_ref().map_or(0, |o| o.retained_bytes())
     }
 }

@@ -8,6 +8,7 @@ use super::outcomes::Outcomes;
 use super::radio::RadioGeometry;
 use super::sinks::{BevSnapshot, KittiScans, RecordingSink, Sink};
 use super::tallies::{SensorLog, Tallies};
+use super::trajectory::OdometryLog;
 use crate::config::SectionError;
 use crate::kernel::{
     Context, EventLog, EventQueue, EventRecord, Handler, RngStreams, SimDuration, SimTime,
@@ -185,6 +186,8 @@ pub(super) struct Sim<'a> {
     pub tallies: Tallies,
     pub outcomes: Outcomes,
     pub sensor_log: SensorLog,
+    /// The CAVs' odometry estimates (see [`super::trajectory`]).
+    pub odometry_log: OdometryLog,
     /// Recording and scan exports (see [`super::sinks`]).
     pub sinks: Vec<Box<dyn Sink>>,
     pub end: SimTime,
@@ -226,7 +229,7 @@ impl<'a> Sim<'a> {
                 }
             })
             .collect();
-        let stacks = build_stacks(scn, &specs, &streams, local.front_ends.clone());
+        let stacks = build_stacks(scn, &specs, &streams, local);
         let egos: Vec<u32> = stacks.iter().filter(|s| s.is_ego()).map(|s| s.id).collect();
         let frame_ns = SimDuration::from_secs_f64(1.0 / scn.sensors.lidar.frame_rate_hz).0;
         let mut sinks: Vec<Box<dyn Sink>> = Vec::new();
@@ -260,6 +263,7 @@ impl<'a> Sim<'a> {
             tallies: Tallies::default(),
             outcomes: Outcomes::default(),
             sensor_log: SensorLog::default(),
+            odometry_log: OdometryLog::default(),
             sinks,
             end: SimTime::ZERO + SimDuration::from_secs_f64(scn.scenario.duration_s),
             failure: None,

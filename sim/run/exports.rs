@@ -1,11 +1,13 @@
 //! Files in the field's formats beside a run's own CSVs: per-frame detection and ground-truth
-//! boxes (OpenCOOD-style evaluation, world coordinates), TUM trajectories per CAV (for evo),
+//! boxes (OpenCOOD-style evaluation, world coordinates), TUM trajectories per CAV (for evo:
+//! ground truth sampled at every estimate's stamp, GNSS, odometry),
 //! (KITTI `.bin` scans are written as the run goes, by the `KittiScans` sink).
 
 use super::driver::{RunError, Sim};
 use slammot_algos::Pose2;
 use slammot_reports::export::{
-    write_detection_csv, write_ground_truth_csv, write_tum, DetectionRow, GroundTruthRow,
+    write_detection_csv, write_ground_truth_csv, write_tum, write_tum_se3, DetectionRow,
+    GroundTruthRow,
 };
 use slammot_reports::metrics::trajectory::StampedPose;
 use std::path::Path;
@@ -24,7 +26,8 @@ fn write_with(
 }
 
 impl Sim<'_> {
-    /// `detections.csv`, `ground_truth_boxes.csv` and `tum/<cav>_{gt,gnss}.txt`.
+    /// `detections.csv`, `ground_truth_boxes.csv` and `tum/<cav>_{gt,gnss,odom}.txt` (the last
+    /// with odometry, anchored as [`super::trajectory`] says).
     pub fn write_exports(&self, dir: &Path) -> Result<(), RunError> {
         let mut dets = Vec::new();
         let mut gts = Vec::new();
@@ -46,21 +49,29 @@ impl Sim<'_> {
         let tum = dir.join("tum");
         std::fs::create_dir_all(&tum).map_err(|err| RunError::Io { path: tum.clone(), err })?;
         for (c, cav) in self.cavs.iter().enumerate() {
-            let gt: Vec<StampedPose> = self
-                .tallies
-                .ground_truth_times
-                .iter()
-                .filter_map(|&t| {
-                    self.world
-                        .state(cav.vehicle, t)
-                        .map(|s| StampedPose { t_ns: t.0, pose: s.pose })
-                })
-                .collect();
             let gnss: Vec<StampedPose> =
                 self.sensor_log.gnss_fixes.get(c).cloned().unwrap_or_default();
+            let odometry = self.cav_trajectory(c);
+            // Ground truth at the ground-truth instants and at every estimate's own stamp, so
+            // that evo associates each estimate with its exact truth.
+            let mut times: Vec<u64> = self.tallies.ground_truth_times.iter().map(|t| t.0).collect();
+            times.extend(gnss.iter().map(|p| p.t_ns));
+            times.extend(odometry.estimate.iter().map(|(t, _)| *t));
+            times.sort_unstable();
+            times.dedup();
+            let gt: Vec<StampedPose> = times
+                .iter()
+                .filter_map(|&t| self.true_pose(c, t).map(|pose| StampedPose { t_ns: t, pose }))
+                .collect();
             for (suffix, poses) in [("gt", gt), ("gnss", gnss)] {
                 let p = tum.join(format!("{}_{suffix}.txt", cav.name));
                 write_with(&p, |b| write_tum(b, &poses).map_err(|e| e.to_string()))?;
+            }
+            if !self.odometry_log.of(c).is_empty() {
+                let p = tum.join(format!("{}_odom.txt", cav.name));
+                write_with(&p, |b| {
+                    write_tum_se3(b, &odometry.estimate).map_err(|e| e.to_string())
+                })?;
             }
         }
         Ok(())

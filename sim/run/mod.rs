@@ -12,7 +12,7 @@
 //!     |                                           +------- RadioGeometry <----+ (positions, LOS)
 //!     v
 //!  outputs: config.toml (+hash, git rev), ground_truth.csv, sensors.csv, channel_*.csv,
-//!           metrics.csv, events digest; optional MCAP recording
+//!           metrics.csv, odometry.csv and tum/ (trajectory.rs), events digest; optional MCAP
 //! ```
 //!
 //! Ordering: the earliest of the kernel's next event and the medium's next wake-up is
@@ -36,6 +36,7 @@ mod sensing;
 pub mod sinks;
 mod sweep_runner;
 mod tallies;
+mod trajectory;
 
 pub use driver::{run, run_with, ProgressFn, RunError, RunOptions, RunOutcome, SteppedRun};
 pub use events::Event;

@@ -18,6 +18,7 @@ impl Sim<'_> {
         self.channel_metrics(&mut m);
         self.outcomes.add_metrics(&mut m);
         self.eval.add_metrics(&mut m, (self.end.0 / self.eval_frame_ns()) as u32);
+        self.odometry_metrics(&mut m);
         for kind in MessageKind::ALL {
             let Some(o) = self.outcomes.kinds.get(&(kind as u64)) else { continue };
             if o.messages_offered == 0 {
@@ -86,6 +87,9 @@ impl Sim<'_> {
             .map_err(|err| RunError::Io { path: dir.join("channel_overall.csv"), err })?;
         write_file(dir, "channel_overall.csv", &overall)?;
         write_file(dir, "metrics.csv", metrics_csv(metrics).as_bytes())?;
+        if let Some(csv) = self.odometry_csv() {
+            write_file(dir, "odometry.csv", csv.as_bytes())?;
+        }
         self.write_exports(dir)?;
         if self.scn.output.run_plots {
             self.write_plots(dir)?;

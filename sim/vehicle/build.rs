@@ -3,10 +3,11 @@
 //! it evaluates as ego.
 
 use super::local::LocalStages;
+use super::odometry::LocalOdometry;
 use super::perception::{state::PerceptionState, CooperativePerception};
 use super::VehicleStack;
 use crate::kernel::RngStreams;
-use crate::local::FrontEndMemo;
+use crate::local::LocalProducts;
 use crate::scenario::Scenario;
 use slammot_algos::perception::{BevGrid, ClassicalBevDetector, DetectorParams};
 use std::sync::Arc;
@@ -29,14 +30,14 @@ pub fn detector(scn: &Scenario) -> ClassicalBevDetector {
     ClassicalBevDetector { params }
 }
 
-/// One stack per CAV of `cavs` (in CAV order), sharing the front-end memo `memo`. The CAV names
+/// One stack per CAV of `cavs` (in CAV order), sharing the local products' memos. The CAV names
 /// in `[perception]` were checked against the world when the scenario was loaded; unknown ones
 /// select nobody.
 pub fn build_stacks(
     scn: &Scenario,
     cavs: &[CavSpec],
     streams: &RngStreams,
-    memo: Arc<FrontEndMemo>,
+    local: &LocalProducts,
 ) -> Vec<VehicleStack> {
     let cfg = &scn.perception;
     let id_of = |n: &String| cavs.iter().position(|c| &c.name == n).map(|i| i as u32);
@@ -50,7 +51,13 @@ pub fn build_stacks(
             let pose_rng = streams.stream(c.vehicle as u64, "pose-noise");
             VehicleStack {
                 id,
-                local: LocalStages { cav: id, detector: detector.clone(), memo: memo.clone() },
+                local: LocalStages {
+                    cav: id,
+                    detector: detector.clone(),
+                    memo: local.front_ends.clone(),
+                },
+                odometry: (local.odometry.clone())
+                    .map(|memo| LocalOdometry::new(id, memo, scn.slam.motion_prior)),
                 pose: cfg.pose.build(cfg.pose_noise(), pose_rng),
                 perception: CooperativePerception {
                     id,

@@ -1,7 +1,11 @@
 //! The recipe of a frame: every stage call of a CAV in order, as KISS-ICP's pipeline reads.
 //!
 //! ```text
-//!  on_sensor(Lidar)  keep the sweep; front-end timer at sweep end + frontend_ms
+//!  on_sensor(Wheel)   keep the sample (the odometry's motion prior)
+//!  on_sensor(Lidar)   0. local:   odometry of the sweep (every sweep, in order); its estimate
+//!                                 out at the odometry timer, the sweep end
+//!                     keep the sweep; front-end timer at sweep end + frontend_ms
+//!  on_timer(Odometry) pose estimate of the sweep (map frame)
 //!  on_timer(FrontEnd) 1. local:   BEV front end F, C, D, N and single-vehicle boxes
 //!                     2. pose:    the pose believed at the sweep start
 //!                     3. coop:    open the policy's exchange (messages)
@@ -11,7 +15,7 @@
 //!  on_timer(Fuse)     coop: fuse and decode -> detections estimate
 //! ```
 
-use super::io::{Estimate, SensorInput, StackOutput, Timer};
+use super::io::{Estimate, PoseEstimate, SensorInput, StackOutput, Timer};
 use super::perception::state::Frame;
 use super::perception::Exchange;
 use super::VehicleStack;
@@ -27,14 +31,25 @@ impl VehicleStack {
         let mut out = StackOutput::default();
         match input {
             SensorInput::Lidar(sweep) => {
+                // 0. Local: the odometry sees every sweep, whatever the perception does.
+                if let Some(o) = &mut self.odometry {
+                    if o.on_sweep(sweep.stamp_ns, &sweep.cloud) {
+                        out.timer(sweep.end_ns, Timer::Odometry { stamp_ns: sweep.stamp_ns });
+                    }
+                }
                 if self.perception.needs_front_end() {
                     let ready = sweep.end_ns + ms_to_ns(self.perception.cfg.frontend_ms);
                     out.timer(ready, Timer::FrontEnd { stamp_ns: sweep.stamp_ns });
                     self.pending_sweep = Some(sweep);
                 }
             }
-            // No stage reads them yet: they are the inputs of the odometry stage to come.
-            SensorInput::Gnss(_) | SensorInput::WheelOdometry(_) => {}
+            SensorInput::WheelOdometry(sample) => {
+                if let Some(o) = &mut self.odometry {
+                    o.on_wheel(sample);
+                }
+            }
+            // No stage reads GNSS yet (the pose graph's prior, to come).
+            SensorInput::Gnss(_) => {}
         }
         out
     }
@@ -46,6 +61,20 @@ impl VehicleStack {
             Timer::Select { stamp_ns } => {
                 StackOutput { messages: self.perception.select(stamp_ns), ..StackOutput::default() }
             }
+            Timer::Odometry { stamp_ns } => StackOutput {
+                estimates: (self.odometry.as_mut())
+                    .map(|o| o.take(stamp_ns))
+                    .unwrap_or_default()
+                    .into_iter()
+                    .map(|odometry| {
+                        Estimate::Pose(Box::new(PoseEstimate {
+                            stamp_ns: odometry.stamp_ns,
+                            odometry,
+                        }))
+                    })
+                    .collect(),
+                ..StackOutput::default()
+            },
             Timer::Fuse { stamp_ns } => StackOutput {
                 estimates: self
                     .perception

@@ -5,6 +5,7 @@
 use crate::protocol::MessageKind;
 use crate::sensors::{GnssFix, WheelOdometrySample};
 use slammot_algos::perception::Detection;
+use slammot_algos::slam::odometry::OdometryEstimate;
 use slammot_algos::{PointCloud, Pose2};
 use std::fmt;
 use std::sync::Arc;
@@ -41,6 +42,8 @@ pub enum Timer {
     Select { stamp_ns: u64 },
     /// As ego: fuse what arrived for the frame.
     Fuse { stamp_ns: u64 },
+    /// The odometry has the whole sweep (its end): its pose estimate is out.
+    Odometry { stamp_ns: u64 },
 }
 
 impl Timer {
@@ -50,6 +53,7 @@ impl Timer {
             Timer::FrontEnd { stamp_ns } => write!(f, "front-end cav{cav} sweep={stamp_ns}"),
             Timer::Select { stamp_ns } => write!(f, "select cav{cav} sweep={stamp_ns}"),
             Timer::Fuse { stamp_ns } => write!(f, "fuse cav{cav} sweep={stamp_ns}"),
+            Timer::Odometry { stamp_ns } => write!(f, "odometry cav{cav} sweep={stamp_ns}"),
         }
     }
 }
@@ -78,10 +82,20 @@ pub struct DetectionEstimate {
     pub cloud: Arc<PointCloud>,
 }
 
-/// What the stack estimates, for evaluation (detections today; pose and tracks to come).
+/// The odometry's pose of one sweep of the CAV, in its own map frame (the sensor frame of its
+/// first sweep).
+#[derive(Debug, Clone, Copy)]
+pub struct PoseEstimate {
+    pub stamp_ns: u64,
+    pub odometry: OdometryEstimate,
+}
+
+/// What the stack estimates, for evaluation (detections and the own pose; tracks to come).
 #[derive(Debug, Clone)]
 pub enum Estimate {
     Detections(DetectionEstimate),
+    /// Boxed: an estimate with its 6x6 covariance is four times a detection estimate.
+    Pose(Box<PoseEstimate>),
 }
 
 /// Everything one call into a stack produced, in the order it was produced.

@@ -4,13 +4,13 @@
 //!   sensor data (LiDAR sweep, GNSS, wheel/IMU)   delivered messages    own timers
 //!                         \                            |                  /
 //!                          +------------- VehicleStack (frame.rs: the recipe) ------------+
-//!                          | local stages:  BEV front end (memoized across a sweep's runs) |
+//!                          | local stages:  odometry, BEV front end (memoized per key)     |
 //!                          | pose source:   the pose the CAV believes (oracle, noisy, ...)  |
 //!                          | cooperative:   selection exchange -> fusion -> detections      |
 //!                          +---------------------------------------------------------------+
 //!                         /                            |                  \
-//!            messages to send                   timers to set        estimates (detections today;
-//!                                                                     pose and tracks to come)
+//!            messages to send                   timers to set        estimates (detections, the
+//!                                                                     odometry pose; tracks to come)
 //! ```
 //!
 //! The run owns world, truth, channel, evaluation and outputs; it hands each stack its own
@@ -22,10 +22,14 @@ mod build;
 mod frame;
 pub mod io;
 pub mod local;
+pub mod odometry;
 pub mod perception;
 
 pub use build::{build_stacks, detector, CavSpec};
-pub use io::{DetectionEstimate, Estimate, Outgoing, SensorInput, StackOutput, SweepInput, Timer};
+pub use io::{
+    DetectionEstimate, Estimate, Outgoing, PoseEstimate, SensorInput, StackOutput, SweepInput,
+    Timer,
+};
 
 use local::LocalStages;
 use perception::CooperativePerception;
@@ -37,6 +41,8 @@ pub struct VehicleStack {
     /// This CAV's id (index in the CAV list; its radio node).
     pub id: u32,
     local: LocalStages,
+    /// Single-vehicle LiDAR odometry, when the scenario runs one.
+    odometry: Option<odometry::LocalOdometry>,
     pose: Box<dyn PoseSource>,
     perception: CooperativePerception,
     /// The sweep waiting for its front end.

@@ -1,11 +1,12 @@
 //! TUM trajectory files: `t x y z qx qy qz qw` per line, `t` in seconds. A planar pose is
 //! written with `z = 0` and the yaw-only quaternion `(0, 0, sin(yaw/2), cos(yaw/2))`. The
 //! reader normalises the quaternion and takes its yaw (`atan2(2(qw qz + qx qy), 1 - 2(qy^2 + qz^2))`)
-//! and ignores `z`; lines starting with `#` and blank lines are skipped.
+//! and ignores `z`; lines starting with `#` and blank lines are skipped. [`write_tum_se3`] writes
+//! full 3D poses (odometry estimates) in the same layout.
 
 use super::{format_seconds, parse_field, parse_seconds, ExportError};
 use crate::metrics::trajectory::StampedPose;
-use slammot_algos::Pose2;
+use slammot_algos::{Pose2, Se3};
 use std::io::{BufRead, Write};
 
 /// Writes one line per pose.
@@ -63,4 +64,26 @@ pub fn read_tum<R: BufRead>(r: R) -> Result<Vec<StampedPose>, ExportError> {
         out.push(StampedPose::new(t_ns, Pose2::new(v[0], v[1], yaw)));
     }
     Ok(out)
+}
+
+/// Writes one line per pose of a full 3D trajectory: `(t_ns, pose)` with the pose's
+/// translation and its rotation as a unit quaternion, in the same decimals as [`write_tum`].
+pub fn write_tum_se3<W: Write>(mut w: W, poses: &[(u64, Se3)]) -> Result<(), ExportError> {
+    for (t_ns, p) in poses {
+        let q = p.rotation.quaternion();
+        let t = &p.translation_m;
+        writeln!(
+            w,
+            "{} {:.6} {:.6} {:.6} {:.9} {:.9} {:.9} {:.9}",
+            format_seconds(*t_ns),
+            t.x,
+            t.y,
+            t.z,
+            q.i,
+            q.j,
+            q.k,
+            q.w
+        )?;
+    }
+    Ok(())
 }

@@ -12,7 +12,14 @@
 //!    `3 sigma`, `sigma` the adaptive threshold;
 //! 5. the frame enters the map at the new pose; voxels beyond `max_range_m` of it are dropped.
 //!
-//! Departures from KISS-ICP: the prediction scales the last motion by the ratio of sweep
+//! Departures from KISS-ICP: with [`IcpParams::sensor_height_m`] set (as the simulator sets it
+//! from the mount), ground points are left out. On a flat ground the rings of a spinning LiDAR
+//! return at fixed ranges around the sensor whatever its position, so point-to-point matches
+//! of ground points pull the registration towards "no motion" (ring lock); measured on the
+//! bundled intersection with the wheel prior, ATE RMSE of the ego went from 0.94 m with ground
+//! to 0.51 m without, and without the prior the stage with ground stayed at its first pose.
+//! LeGO-LOAM separates ground for the same reason. Ground constrains z, roll and pitch, which
+//! the degeneracy analysis then takes from the prediction. Further departures: the prediction scales the last motion by the ratio of sweep
 //! intervals (KISS-ICP repeats it); sweeps are deskewed into the frame of their stamp (the
 //! first firing); the degeneracy analysis and remapping of
 //! [`registration`](super::registration) are added; a voxel takes points until it is full,
@@ -55,6 +62,11 @@ pub struct IcpParams {
     /// ... or turned by more than this in yaw [rad].
     pub keyframe_yaw_rad: f64,
     pub degeneracy: DegeneracyParams,
+    /// Ground removal: with the sensor's height above a flat ground [m], points lower than
+    /// `ground_clearance_m` above that ground (in the sensor frame of the stamp) are left out of
+    /// the map and the registration. `None`: every point is used, as KISS-ICP does.
+    pub sensor_height_m: Option<f64>,
+    pub ground_clearance_m: f64,
 }
 
 impl Default for IcpParams {
@@ -73,6 +85,8 @@ impl Default for IcpParams {
             keyframe_distance_m: 2.0,
             keyframe_yaw_rad: 10f64.to_radians(),
             degeneracy: DegeneracyParams::default(),
+            sensor_height_m: None,
+            ground_clearance_m: 0.3,
         }
     }
 }
@@ -145,7 +159,8 @@ impl IcpOdometry {
         let twist = if p.deskew { *twist } else { Tangent::<6>::zeros() };
         let (lo2, hi2) = (p.min_range_m.powi(2), p.max_range_m.powi(2));
         let mut points = deskew(cloud, &twist);
-        points.retain(|v| (lo2..=hi2).contains(&v.norm_squared()));
+        let floor_m = p.sensor_height_m.map_or(f64::NEG_INFINITY, |h| p.ground_clearance_m - h);
+        points.retain(|v| (lo2..=hi2).contains(&v.norm_squared()) && v.z >= floor_m);
         let frame = voxel_downsample(&points, 0.5 * p.voxel_m);
         let source = voxel_downsample(&frame, 1.5 * p.voxel_m);
         (frame, source)

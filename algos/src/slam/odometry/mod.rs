@@ -88,7 +88,7 @@ pub struct OdometryEstimate {
 ///   registered (no points, no usable points) gets no panic: its pose is the prediction,
 ///   flagged `degenerate`, or the previous pose;
 /// - the same sweeps and priors from a fresh stage give bit-identical estimates.
-pub trait Odometry {
+pub trait Odometry: Send {
     fn name(&self) -> &'static str;
     /// The estimate of `cloud` (points in the sensor frame at their own firing time), with the
     /// motion since the previous sweep when another source knows it.
@@ -133,6 +133,17 @@ impl OdometryKind {
     pub fn build(self) -> Box<dyn Odometry> {
         match self {
             OdometryKind::Icp => Box::new(IcpOdometry::new(IcpParams::default())),
+        }
+    }
+
+    /// The stage with its default parameters for a LiDAR `mount_height_m` above a flat ground
+    /// (the stages that separate ground points use it).
+    pub fn build_mounted(self, mount_height_m: f64) -> Box<dyn Odometry> {
+        match self {
+            OdometryKind::Icp => Box::new(IcpOdometry::new(IcpParams {
+                sensor_height_m: Some(mount_height_m),
+                ..IcpParams::default()
+            })),
         }
     }
 }

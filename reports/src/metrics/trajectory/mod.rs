@@ -7,6 +7,7 @@
 //!     v
 //!  ate: mean / RMSE / max of the position error [m]
 //!  rpe: error of the relative motion over `delta` associated poses: translation [m], rotation [rad]
+//!  rpe_segments: the same over segments of path length [m] or time [s] (evo's --delta_unit m / s)
 //! ```
 //!
 //! Default: no alignment (the paper reports no alignment). `Alignment::Se2` is the 2D form of
@@ -22,12 +23,14 @@
 mod align;
 mod associate;
 mod errors;
+mod segments;
 #[cfg(test)]
 mod tests;
 
 pub use align::align_se2;
 pub use associate::associate;
 pub use errors::{ate, rpe, AteResult, RpeResult};
+pub use segments::{rpe_segments, Segment, SegmentRpe};
 
 use serde::{Deserialize, Serialize};
 use slammot_algos::Pose2;

@@ -1,0 +1,273 @@
+//! The CAVs' odometry against ground truth: anchoring, ATE / RPE, and the trajectory files.
+//!
+//! ```text
+//!  Estimate::Pose (map frame: the sensor frame of the CAV's first sweep)
+//!     | anchor: T_world_vehicle(t) = T_world_sensor(first sweep, truth) * T_map_sensor(t) * T_sensor_vehicle
+//!     v
+//!  world trajectory of the vehicle base --> tum/<cav>_odom.txt (3D), odometry.csv, metrics
+//!  ground truth at every estimate's stamp --> tum/<cav>_gt.txt
+//! ```
+//!
+//! Anchoring at the true pose of the first sweep is what "no alignment" means for odometry (the
+//! map frame's origin is known, evo's `--align_origin`); the SE(2)-aligned figures fit a rigid
+//! transform on top. The nominal mount (the LiDAR `mount_height_m` above the vehicle's origin,
+//! on its axes) turns sensor poses into vehicle poses, so the odometry, the GNSS and the ground
+//! truth files describe the same frame. Errors are planar (x, y; RPE rotation in yaw).
+
+use super::driver::Sim;
+use slammot_algos::slam::odometry::OdometryEstimate;
+use slammot_algos::{Pose2, Pose3, Se3};
+use slammot_reports::metrics::trajectory::{
+    ate, rpe_segments, Alignment, Segment, StampedPose, TrajectoryParams,
+};
+
+/// Every odometry estimate of every CAV, in stamp order.
+#[derive(Debug, Default)]
+pub struct OdometryLog {
+    per_cav: Vec<Vec<OdometryEstimate>>,
+}
+
+impl OdometryLog {
+    pub fn record(&mut self, cav: usize, e: OdometryEstimate) {
+        if self.per_cav.len() <= cav {
+            self.per_cav.resize(cav + 1, Vec::new());
+        }
+        self.per_cav[cav].push(e);
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.per_cav.iter().all(Vec::is_empty)
+    }
+
+    pub fn of(&self, cav: usize) -> &[OdometryEstimate] {
+        self.per_cav.get(cav).map_or(&[], Vec::as_slice)
+    }
+}
+
+/// One CAV's odometry, anchored in the world, with the ground truth at the same stamps.
+#[derive(Debug, Clone, Default)]
+pub struct CavTrajectory {
+    /// `(stamp, vehicle pose in the world)`, 3D.
+    pub estimate: Vec<(u64, Se3)>,
+    pub ground_truth: Vec<StampedPose>,
+    pub keyframes: usize,
+    pub degenerate: usize,
+}
+
+/// Trajectory errors of one CAV; `None` where too few poses.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct TrajectoryErrors {
+    pub sweeps: usize,
+    pub keyframes: usize,
+    pub degenerate: usize,
+    pub path_m: f64,
+    pub ate: Option<[f64; 2]>,
+    pub ate_se2: Option<[f64; 2]>,
+    /// Translation mean, RMSE [m] and mean in percent of the segment, per 10 m.
+    pub rpe_10m: Option<[f64; 3]>,
+    /// Translation RMSE [m] and yaw RMSE [rad], per second.
+    pub rpe_1s: Option<[f64; 2]>,
+    /// Position error of the last estimate in percent of the path driven.
+    pub final_drift_pct: Option<f64>,
+}
+
+fn planar(p: &Se3) -> Pose2 {
+    let r = p.rotation_matrix();
+    Pose2::new(p.translation_m.x, p.translation_m.y, r[(1, 0)].atan2(r[(0, 0)]))
+}
+
+impl CavTrajectory {
+    pub fn errors(&self) -> TrajectoryErrors {
+        let est: Vec<StampedPose> =
+            self.estimate.iter().map(|(t, p)| StampedPose::new(*t, planar(p))).collect();
+        let gt = &self.ground_truth;
+        let path_m: f64 =
+            gt.windows(2).map(|w| w[0].pose.between(&w[1].pose).translation_norm_m()).sum();
+        let params = |alignment| TrajectoryParams { max_time_diff_ns: 0, alignment };
+        let ate_of = |a| ate(gt, &est, &params(a)).ok().flatten().map(|r| [r.mean_m, r.rmse_m]);
+        let rpe = |s| rpe_segments(gt, &est, s, 0).ok().flatten();
+        let final_drift_pct = match (gt.last(), est.last()) {
+            (Some(g), Some(e)) if path_m > 0.0 => {
+                let d = (g.pose.x_m - e.pose.x_m).hypot(g.pose.y_m - e.pose.y_m);
+                Some(100.0 * d / path_m)
+            }
+            _ => None,
+        };
+        TrajectoryErrors {
+            sweeps: est.len(),
+            keyframes: self.keyframes,
+            degenerate: self.degenerate,
+            path_m,
+            ate: ate_of(Alignment::None),
+            ate_se2: ate_of(Alignment::Se2),
+            rpe_10m: rpe(Segment::Metres(10.0))
+                .map(|r| [r.trans_mean_m, r.trans_rmse_m, r.trans_pct]),
+            rpe_1s: rpe(Segment::Seconds(1.0)).map(|r| [r.trans_rmse_m, r.rot_rmse_rad]),
+            final_drift_pct,
+        }
+    }
+}
+
+impl Sim<'_> {
+    /// The vehicle's true pose at `t_ns` (its base on the ground plane, as `tum/<cav>_gt.txt`).
+    pub fn true_pose(&self, cav: usize, t_ns: u64) -> Option<Pose2> {
+        self.world.state(self.cavs[cav].vehicle, crate::kernel::SimTime(t_ns)).map(|s| s.pose)
+    }
+
+    /// CAV `cav`'s odometry anchored at its first sweep's true pose, with the ground truth at
+    /// every estimate's stamp (estimates whose stamp has no truth are left out).
+    pub fn cav_trajectory(&self, cav: usize) -> CavTrajectory {
+        let log = self.odometry_log.of(cav);
+        let mut out = CavTrajectory::default();
+        let Some(first) = log.first().and_then(|e| self.true_pose(cav, e.stamp_ns)) else {
+            return out;
+        };
+        let h = self.scn.sensors.lidar.mount_height_m;
+        let world_from_map = Se3::from_pose3(&Pose3::new(first, h));
+        let sensor_from_vehicle = Se3::from_pose3(&Pose3::new(Pose2::IDENTITY, -h));
+        for e in log {
+            let Some(truth) = self.true_pose(cav, e.stamp_ns) else { continue };
+            let vehicle = world_from_map.compose(&e.pose).compose(&sensor_from_vehicle);
+            out.estimate.push((e.stamp_ns, vehicle));
+            out.ground_truth.push(StampedPose::new(e.stamp_ns, truth));
+            out.keyframes += e.keyframe as usize;
+            out.degenerate += e.degenerate as usize;
+        }
+        out
+    }
+}
+
+/// `odometry.csv`'s header: one row per CAV.
+pub const ODOMETRY_CSV_HEADER: &str = "cav,name,ego,sweeps,keyframes,degenerate_sweeps,path_m,\
+ate_mean_m,ate_rmse_m,ate_se2_mean_m,ate_se2_rmse_m,rpe_10m_trans_mean_m,rpe_10m_trans_rmse_m,\
+rpe_10m_pct,rpe_1s_trans_rmse_m,rpe_1s_yaw_rmse_rad,final_drift_pct";
+
+fn cell(v: Option<f64>) -> String {
+    v.filter(|v| v.is_finite()).map_or_else(|| "nan".to_string(), |v| format!("{v:.6}"))
+}
+
+impl TrajectoryErrors {
+    /// The named values of the metrics (`odom_` + name), `None` where undefined.
+    fn named(&self) -> [(&'static str, Option<f64>); 13] {
+        let at = |v: Option<[f64; 2]>, i: usize| v.map(|a| a[i]);
+        [
+            ("sweeps", Some(self.sweeps as f64)),
+            ("keyframes", Some(self.keyframes as f64)),
+            ("degenerate_sweeps", Some(self.degenerate as f64)),
+            ("ate_mean_m", at(self.ate, 0)),
+            ("ate_rmse_m", at(self.ate, 1)),
+            ("ate_se2_mean_m", at(self.ate_se2, 0)),
+            ("ate_se2_rmse_m", at(self.ate_se2, 1)),
+            ("rpe_10m_trans_mean_m", self.rpe_10m.map(|r| r[0])),
+            ("rpe_10m_trans_rmse_m", self.rpe_10m.map(|r| r[1])),
+            ("rpe_10m_pct", self.rpe_10m.map(|r| r[2])),
+            ("rpe_1s_trans_rmse_m", at(self.rpe_1s, 0)),
+            ("rpe_1s_yaw_rmse_rad", at(self.rpe_1s, 1)),
+            ("final_drift_pct", self.final_drift_pct),
+        ]
+    }
+}
+
+impl Sim<'_> {
+    fn odometry_errors(&self) -> Vec<TrajectoryErrors> {
+        (0..self.cavs.len()).map(|c| self.cav_trajectory(c).errors()).collect()
+    }
+
+    /// Odometry metrics: `odom_<metric>` the mean over the egos that have estimates (counts
+    /// summed), `odom_<cav>_<metric>` per CAV for ATE and the counts. Nothing without odometry.
+    pub fn odometry_metrics(&self, m: &mut crate::sweep::Metrics) {
+        if self.odometry_log.is_empty() {
+            return;
+        }
+        let errors = self.odometry_errors();
+        let egos: Vec<&TrajectoryErrors> = (0..self.cavs.len())
+            .filter(|&c| self.stacks[c].is_ego() && errors[c].sweeps > 0)
+            .map(|c| &errors[c])
+            .collect();
+        let names = TrajectoryErrors::default().named().map(|(n, _)| n);
+        for (k, name) in names.iter().enumerate() {
+            let values: Vec<f64> = egos.iter().filter_map(|e| e.named()[k].1).collect();
+            let counted = k < 3;
+            let v = if counted {
+                values.iter().sum::<f64>()
+            } else if values.len() == egos.len() && !values.is_empty() {
+                values.iter().sum::<f64>() / values.len() as f64
+            } else {
+                f64::NAN
+            };
+            if counted {
+                m.insert(format!("odom_{name}"), v as i64);
+            } else {
+                m.insert(format!("odom_{name}"), v);
+            }
+        }
+        for (c, e) in errors.iter().enumerate() {
+            let name = &self.cavs[c].name;
+            for (k, (metric, v)) in e.named().into_iter().enumerate() {
+                if k < 3 {
+                    m.insert(format!("odom_{name}_{metric}"), v.unwrap_or(0.0) as i64);
+                } else if matches!(metric, "ate_mean_m" | "ate_rmse_m") {
+                    m.insert(format!("odom_{name}_{metric}"), v.unwrap_or(f64::NAN));
+                }
+            }
+        }
+    }
+
+    /// `odometry.csv`, one row per CAV; `None` without odometry.
+    pub fn odometry_csv(&self) -> Option<String> {
+        if self.odometry_log.is_empty() {
+            return None;
+        }
+        let mut s = format!("{ODOMETRY_CSV_HEADER}\n");
+        for (c, e) in self.odometry_errors().iter().enumerate() {
+            let values: Vec<String> = e.named()[3..].iter().map(|(_, v)| cell(*v)).collect();
+            s.push_str(&format!(
+                "{c},{},{},{},{},{},{:.6},{}\n",
+                self.cavs[c].name,
+                self.stacks[c].is_ego(),
+                e.sweeps,
+                e.keyframes,
+                e.degenerate,
+                e.path_m,
+                values.join(",")
+            ));
+        }
+        Some(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A straight drive along x at 1 m per 0.1 s, `scale` times too long in the estimate.
+    fn drive(n: u64, scale: f64) -> CavTrajectory {
+        let mut t = CavTrajectory::default();
+        for i in 0..n {
+            let x = i as f64;
+            t.ground_truth.push(StampedPose::new(i * 100_000_000, Pose2::new(x, 0.0, 0.0)));
+            let est = Se3::from_pose3(&Pose3::new(Pose2::new(x * scale, 0.0, 0.0), 0.0));
+            t.estimate.push((i * 100_000_000, est));
+        }
+        t
+    }
+
+    #[test]
+    fn an_exact_trajectory_has_no_error() {
+        let e = drive(31, 1.0).errors();
+        assert_eq!((e.sweeps, e.path_m), (31, 30.0));
+        assert_eq!(e.ate, Some([0.0, 0.0]));
+        assert_eq!(e.final_drift_pct, Some(0.0));
+    }
+
+    #[test]
+    fn a_scale_error_shows_in_ate_rpe_and_drift() {
+        let e = drive(31, 1.01).errors();
+        // Errors 0.01 i for i = 0..30: mean 0.15 m, final 0.3 m over 30 m = 1 %.
+        let [mean, _] = e.ate.unwrap_or_default();
+        assert!((mean - 0.15).abs() < 1e-9, "{e:?}");
+        assert!((e.final_drift_pct.unwrap_or_default() - 1.0).abs() < 1e-9, "{e:?}");
+        let [_, _, pct] = e.rpe_10m.unwrap_or_default();
+        assert!((pct - 1.0).abs() < 1e-9, "{e:?}");
+    }
+}
