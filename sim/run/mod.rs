@@ -32,7 +32,7 @@ mod outcomes;
 mod outputs;
 mod plots;
 mod radio;
-mod sensing;
+pub mod sensing;
 pub mod sinks;
 mod sweep_runner;
 mod tallies;
