@@ -5,7 +5,7 @@
 //! frame at the stamp, and a point `p` measured then is `Exp(t xi) p` in the stamp's frame.
 
 use crate::geometry::lie::{LieGroup, Tangent};
-use crate::geometry::{PointCloud, Se3};
+use crate::geometry::{LidarPoint, PointCloud, Se3};
 use nalgebra::Vector3;
 
 /// The twist of a sensor driving forward at `speed_mps` along its x while turning at
@@ -32,8 +32,19 @@ pub fn twist_of(motion: &Se3, dt_s: f64) -> Tangent<6> {
 /// own `time_offset_s` `t` (see the module doc). Points with a non-finite coordinate or time
 /// are dropped; a zero twist leaves the points as they are (in `f64`).
 pub fn deskew(cloud: &PointCloud, twist: &Tangent<6>) -> Vec<Vector3<f64>> {
-    let moving = twist.iter().any(|v| *v != 0.0);
     let mut out = Vec::with_capacity(cloud.len());
+    deskew_each(cloud, twist, |_, v| out.push(v));
+    out
+}
+
+/// [`deskew`] point by point: `visit(raw, deskewed)` for each point of `cloud` with finite
+/// coordinates and time, in order (for a caller that also needs the point as measured).
+pub(crate) fn deskew_each(
+    cloud: &PointCloud,
+    twist: &Tangent<6>,
+    mut visit: impl FnMut(&LidarPoint, Vector3<f64>),
+) {
+    let moving = twist.iter().any(|v| *v != 0.0);
     // Points of one firing column share their time: one Exp per distinct time in a row.
     let mut cached: Option<(f32, Se3)> = None;
     for p in &cloud.points {
@@ -42,7 +53,7 @@ pub fn deskew(cloud: &PointCloud, twist: &Tangent<6>) -> Vec<Vector3<f64>> {
             continue;
         }
         if !moving {
-            out.push(v);
+            visit(p, v);
             continue;
         }
         let at = match cached {
@@ -53,7 +64,6 @@ pub fn deskew(cloud: &PointCloud, twist: &Tangent<6>) -> Vec<Vector3<f64>> {
                 pose
             }
         };
-        out.push(at.transform_point(&v));
+        visit(p, at.transform_point(&v));
     }
-    out
 }

@@ -18,12 +18,13 @@
 //! [`registration`](super::registration) are added; a voxel takes points until it is full,
 //! without KISS-ICP's later minimum spacing between the points of a voxel; single-threaded.
 
-use super::deskew::{deskew, twist_of, wheel_twist};
+use super::deskew::{deskew, twist_of};
+use super::prediction::{finite_pose, predict};
 use super::registration::{analyse, register, DegeneracyParams, IcpSettings, Solution};
 use super::threshold::AdaptiveThreshold;
 use super::voxel::{voxel_downsample, VoxelMap};
 use super::{MotionPrior, Odometry, OdometryEstimate};
-use crate::geometry::lie::{Covariance, LieGroup, Tangent};
+use crate::geometry::lie::{Covariance, Tangent};
 use crate::geometry::{PointCloud, Se3};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -96,10 +97,6 @@ pub struct IcpOdometry {
     keyframe: Se3,
 }
 
-fn finite_pose(p: &Se3) -> bool {
-    p.rotation.coords.iter().chain(p.translation_m.iter()).all(|v| v.is_finite())
-}
-
 impl IcpOdometry {
     pub fn new(params: IcpParams) -> Self {
         let p = &params;
@@ -115,24 +112,6 @@ impl IcpOdometry {
     /// The local map (points in the map frame).
     pub fn map(&self) -> &VoxelMap {
         &self.map
-    }
-
-    /// `(twist over the sweep, motion since the last sweep)` for an interval of `dt_s`.
-    fn motion(&self, dt_s: f64, prior: Option<&MotionPrior>) -> (Tangent<6>, Se3) {
-        let last_twist = self.last.map_or(Tangent::<6>::zeros(), |l| l.twist);
-        let twist = match prior {
-            Some(MotionPrior::Wheel { speed_mps, yaw_rate_radps }) => {
-                wheel_twist(*speed_mps, *yaw_rate_radps)
-            }
-            Some(MotionPrior::Relative(d)) if dt_s > 0.0 && finite_pose(d) => twist_of(d, dt_s),
-            _ => last_twist,
-        };
-        let twist = if twist.iter().all(|v| v.is_finite()) { twist } else { Tangent::zeros() };
-        let delta = match prior {
-            Some(MotionPrior::Relative(d)) if finite_pose(d) && self.last.is_some() => *d,
-            _ => Se3::exp(&(twist * dt_s)),
-        };
-        (twist, delta)
     }
 
     /// The frame (for the map) and the source (for registration), in the stamp's sensor frame.
@@ -175,7 +154,7 @@ impl Odometry for IcpOdometry {
         let (last_pose, dt_s) = self.last.map_or((Se3::IDENTITY, 0.0), |l| {
             (l.pose, (cloud.stamp_ns.saturating_sub(l.stamp_ns)) as f64 * 1e-9)
         });
-        let (twist, delta) = self.motion(dt_s, prior);
+        let (twist, delta) = predict(self.last.as_ref().map(|l| &l.twist), dt_s, prior);
         let prediction = last_pose * delta;
         let (frame, source) = self.preprocess(cloud, &twist);
         let deg_params = self.params.degeneracy;

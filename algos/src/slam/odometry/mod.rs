@@ -28,6 +28,7 @@
 
 mod deskew;
 mod icp;
+mod prediction;
 mod registration;
 mod threshold;
 mod voxel;

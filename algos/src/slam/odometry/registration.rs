@@ -54,7 +54,7 @@ pub(crate) struct Solution {
 }
 
 /// `J_b = [I, -[p]x]`, the body-frame Jacobian of `T p` (see the module doc).
-fn body_jacobian(p: &Vector3<f64>) -> Matrix3x6<f64> {
+pub(crate) fn body_jacobian(p: &Vector3<f64>) -> Matrix3x6<f64> {
     let mut j = Matrix3x6::zeros();
     j.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
     j.fixed_view_mut::<3, 3>(0, 3).copy_from(&-hat(p));
@@ -225,6 +225,19 @@ pub fn analyse(
     }
     let lever_m = if planar > 0 { (sum_r2 / planar as f64).sqrt().max(1.0) } else { 1.0 };
     let sigma2 = if sum_w > 0.0 { sum_we2 / sum_w } else { 0.0 }.max(p.min_sigma_m.powi(2));
+    decompose(&h, sigma2, lever_m, planar, p)
+}
+
+/// The degeneracy and covariance of a pose from the information `h` of its residuals (body
+/// frame, right perturbations), their variance `sigma2` [m^2] and the lever `lever_m` of the
+/// rotation scaling (see the module doc); `rows` is carried into the result as `planar`.
+pub(crate) fn decompose(
+    h: &Matrix6<f64>,
+    sigma2: f64,
+    lever_m: f64,
+    rows: usize,
+    p: &DegeneracyParams,
+) -> Degeneracy {
     // u = S tau with S = diag(1, 1, 1, L, L, L): H_u = S^-1 H S^-1.
     let s_diag = Tangent::<6>::new(1.0, 1.0, 1.0, lever_m, lever_m, lever_m);
     let s_inv = Matrix6::from_diagonal(&s_diag.map(|v| 1.0 / v));
@@ -249,5 +262,5 @@ pub fn analyse(
     let projection = if degenerate_dims == 0 { Matrix6::identity() } else { s_inv * p_u * s_mat };
     let free = Matrix6::identity() - projection;
     let covariance = s_inv * cov_u * s_inv + free * p.prior_covariance() * free.transpose();
-    Degeneracy { eigenvalues, degenerate_dims, projection, covariance, planar, lever_m }
+    Degeneracy { eigenvalues, degenerate_dims, projection, covariance, planar: rows, lever_m }
 }
