@@ -27,6 +27,7 @@
 //! Point-to-Point ICP", RA-L 2023); its doc lists where it departs from it.
 
 mod deskew;
+pub mod feature;
 mod icp;
 mod prediction;
 mod registration;
@@ -34,6 +35,7 @@ mod threshold;
 mod voxel;
 
 pub use deskew::{deskew, twist_of, wheel_twist};
+pub use feature::{FeatureOdometry, FeatureParams};
 pub use icp::{IcpOdometry, IcpParams};
 pub use registration::{Degeneracy, DegeneracyParams};
 pub use threshold::AdaptiveThreshold;

@@ -1,0 +1,143 @@
+//! Unit checks of the feature stage's parts on ray-cast sweeps of constructed scenes (32 x 1024
+//! rays, no range noise, a sensor at rest 1.9 m above the ground): the range image, ground
+//! segmentation, clustering, and the smoothness feature picker.
+
+use super::*;
+use crate::geometry::{OrientedBox, Pose2};
+use crate::perception::synthetic::{wall, SceneBox, SyntheticLidar};
+use nalgebra::Vector3;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+fn lidar() -> SyntheticLidar {
+    SyntheticLidar { channels: 32, azimuth_steps: 1024, ..Default::default() }
+}
+
+fn beams() -> RangeImageParams {
+    let l = lidar();
+    RangeImageParams {
+        channels: l.channels,
+        columns: l.azimuth_steps,
+        min_elevation_deg: l.min_elevation_deg,
+        max_elevation_deg: l.max_elevation_deg,
+        ..Default::default()
+    }
+}
+
+fn image(scene: &[SceneBox]) -> RangeImage {
+    let cloud = lidar().scan(&Pose2::new(0.0, 0.0, 0.0), scene, &mut ChaCha8Rng::seed_from_u64(1));
+    RangeImage::build(&cloud, &Tangent::<6>::zeros(), &beams())
+}
+
+/// A wall face across the x axis at `x_m`, 12 m wide, 5 m tall.
+fn wall_at(x_m: f64) -> SceneBox {
+    wall(OrientedBox::new(x_m + 1.0, 0.0, 0.0, 2.0, 12.0), 5.0)
+}
+
+#[test]
+fn rings_and_columns_are_recovered_from_the_angles() {
+    let img = image(&[wall_at(10.0)]);
+    let l = lidar();
+    // Every ray of the sensor hits something within range below the horizon, and no two
+    // share a cell.
+    assert!(img.len() > l.channels * l.azimuth_steps / 2);
+    for i in 0..img.len() {
+        let (r, c) = (usize::from(img.ring[i]), usize::from(img.column[i]));
+        assert_eq!(img.at(r, c), Some(i));
+        let p = img.points[i];
+        let elevation_deg = p.z.atan2(p.xy().norm()).to_degrees();
+        let want = l.min_elevation_deg
+            + r as f64 * (l.max_elevation_deg - l.min_elevation_deg) / (l.channels - 1) as f64;
+        assert!((elevation_deg - want).abs() < 1e-3, "ring {r}: {elevation_deg} deg");
+    }
+}
+
+#[test]
+fn flat_ground_is_ground_and_a_wall_is_not() {
+    let img = image(&[wall_at(10.0)]);
+    let labels = segment(&img, &beams(), &SegmentParams::default());
+    let (mut ground_pts, mut ground_hits, mut wall_pts) = (0, 0, 0);
+    for (p, l) in img.points.iter().zip(&labels) {
+        // Sensor frame: the ground is at z = -1.9 m.
+        if (p.z + 1.9).abs() < 1e-3 {
+            ground_pts += 1;
+            ground_hits += usize::from(*l == Label::Ground);
+        } else if p.z > -1.6 {
+            wall_pts += 1;
+            assert_ne!(*l, Label::Ground, "wall point {p:?} labelled ground");
+        }
+    }
+    println!("ground: {ground_hits} of {ground_pts} labelled; {wall_pts} wall points");
+    assert!(wall_pts > 1000, "{wall_pts}");
+    // Every ground point, the last ring before the wall's foot too (its lower neighbour makes
+    // it ground).
+    assert_eq!(ground_hits, ground_pts);
+}
+
+#[test]
+fn clustering_drops_a_small_cluster_and_keeps_a_wall() {
+    // A post 0.1 m square and 1.2 m tall, 30 m to the left: a column of two or three points
+    // (its foot, as low as a kerb, passes the ground test).
+    let post = wall(OrientedBox::new(0.0, 30.0, 0.0, 0.1, 0.1), 1.2);
+    let img = image(&[wall_at(10.0), post]);
+    let labels = segment(&img, &beams(), &SegmentParams::default());
+    let (mut post_labels, mut wall_labels) = (Vec::new(), Vec::new());
+    for (p, l) in img.points.iter().zip(&labels) {
+        if p.z > -1.5 && p.y > 29.0 {
+            post_labels.push(*l);
+        } else if p.z > -1.6 && p.x > 9.9 {
+            wall_labels.push(*l);
+        }
+    }
+    assert!(!post_labels.is_empty(), "the post is not seen");
+    assert!(post_labels.iter().all(|l| *l == Label::Noise), "post: {post_labels:?}");
+    assert!(wall_labels.len() > 1000);
+    // The wall is kept: most of it one cluster; the columns at its ends, which the beams meet
+    // at less than the 60 degrees of the angle criterion, each a cluster of their own (tall
+    // enough to be kept).
+    assert!(wall_labels.iter().all(|l| matches!(l, Label::Cluster(_))), "wall points dropped");
+    let main = wall_labels.iter().filter(|l| **l == wall_labels[wall_labels.len() / 2]).count();
+    assert!(main as f64 > 0.9 * wall_labels.len() as f64, "{main} of {}", wall_labels.len());
+}
+
+#[test]
+fn smoothness_is_zero_on_a_constant_range_and_large_at_a_kink() {
+    let flat = [10.0; 15];
+    assert!(smoothness_of(&flat).iter().all(|c| *c == 0.0));
+    // A convex kink: ranges fall towards the middle point and rise again.
+    let kink: Vec<f64> = (0..15).map(|k| 10.0 + 0.1 * (k as f64 - 7.0).abs()).collect();
+    let c = smoothness_of(&kink);
+    let top = (0..15).max_by(|a, b| c[*a].total_cmp(&c[*b]));
+    assert_eq!(top, Some(7));
+    // (sum of the 10 neighbours - 10 r) = 2 * 0.1 * (1 + ... + 5) = 3 m: 9 m^2.
+    assert!((c[7] - 9.0).abs() < 1e-9, "{}", c[7]);
+}
+
+fn smoothness_of(r: &[f64]) -> Vec<f64> {
+    features::smoothness(r, 5)
+}
+
+#[test]
+fn a_corner_gives_edges_and_a_flat_wall_planar_points() {
+    // A building 8 m square whose corner at (8, -8) points at the sensor, and a wall face
+    // across the x axis 10 m ahead.
+    let building = wall(OrientedBox::new(12.0, -12.0, 0.0, 8.0, 8.0), 6.0);
+    let img = image(&[building, wall_at(10.0)]);
+    let labels = segment(&img, &beams(), &SegmentParams::default());
+    let f = extract(&img, &labels, &ExtractionParams::default());
+    let corner = Vector3::new(8.0, -8.0, 0.0);
+    let near_corner = |p: &Vector3<f64>| (p.xy() - corner.xy()).norm() < 0.3;
+    let on_flat_wall = |p: &Vector3<f64>| (p.x - 10.0).abs() < 0.01 && p.y.abs() < 4.0;
+    let corner_edges = f.edges.points.iter().filter(|p| near_corner(p)).count();
+    let wall_edges = f.less_edges.points.iter().filter(|p| on_flat_wall(p)).count();
+    let wall_planar = f.surfaces.points.iter().filter(|p| on_flat_wall(p)).count();
+    println!("corner edges {corner_edges}, wall edges {wall_edges}, wall planar {wall_planar}");
+    // The corner's vertical line: a sharp edge in most rings that see it.
+    assert!(corner_edges >= 10, "{corner_edges} sharp edges at the corner");
+    assert_eq!(wall_edges, 0, "edges in the middle of a flat wall");
+    assert!(wall_planar > 500, "{wall_planar} planar points on the wall");
+    // Flat points come from the ground only (and the lowest centimetres of the walls, which
+    // the ground test cannot tell from a kerb).
+    assert!(!f.ground_flats.is_empty());
+    assert!(f.ground_flats.points.iter().all(|p| (p.z + 1.9).abs() < 0.2));
+}
