@@ -13,7 +13,10 @@ use slammot_algos::perception::selection::{
     Where2comm, Where2commParams, Who2com, Who2comParams,
 };
 use slammot_algos::perception::ClassicalBevDetector;
-use slammot_algos::slam::odometry::{IcpOdometry, IcpParams, Odometry, OdometryKind};
+use slammot_algos::slam::odometry::feature::RangeImageParams;
+use slammot_algos::slam::odometry::{
+    FeatureOdometry, FeatureParams, IcpOdometry, IcpParams, Odometry, OdometryKind,
+};
 use slammot_algos::{
     bev_detector_conformance, feature_fusion_conformance, odometry_conformance,
     selection_policy_conformance,
@@ -100,6 +103,18 @@ odometry_conformance!(
     })
 );
 odometry_conformance!(icp_by_name, OdometryKind::Icp.build());
+// The checks' sweeps are of 32 rings and 1024 columns: the defaults (64 x 2048) fill every
+// other ring and column of the range image, the second stage matches them.
+odometry_conformance!(feature, FeatureOdometry::new(FeatureParams::default()));
+odometry_conformance!(
+    feature_32_rings_raw,
+    FeatureOdometry::new(FeatureParams {
+        beams: RangeImageParams { channels: 32, columns: 1024, ..Default::default() },
+        deskew: false,
+        ..Default::default()
+    })
+);
+odometry_conformance!(feature_by_name, OdometryKind::Feature.build());
 
 #[test]
 fn policy_names_round_trip() {

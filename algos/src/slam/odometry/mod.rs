@@ -6,25 +6,40 @@
 //!        |                                              |
 //!        |            prediction = last pose * (prior, or the last step's motion again)
 //!        v                                              |
-//!  deskew (constant twist over the sweep) <-------------+
-//!        v
-//!  crop to [min, max] range, voxel downsample: frame (0.5 v) -> source (1.5 v)
-//!        v
-//!  point-to-point ICP of source against the local VoxelMap, from the prediction:
-//!    Gauss-Newton on SE(3), Geman-McClure weights, correspondences within 3 sigma,
-//!    sigma = AdaptiveThreshold (deviation of past predictions)
-//!        v
-//!  degeneracy: eigenvalues of the point-to-plane normal equations at the solution;
-//!    weak directions keep the prediction (ICP re-solved with projected updates)
-//!        v
-//!  OdometryEstimate { pose, covariance, keyframe, degenerate, .. }
+//!  deskew (constant twist over the sweep) <-------------+   (both stages)
 //!        |
-//!        +--> VoxelMap += frame at pose; voxels beyond max range of the pose dropped
+//!        +---------------- icp ----------------+---------------- feature
+//!        v                                     v
+//!  crop to [min, max] range, voxel            range image (rings from the elevation,
+//!    downsample: frame (0.5 v), source (1.5 v)   columns from the azimuth)
+//!        v                                     v
+//!  point-to-point ICP of source against the   ground by the slope between rings;
+//!    local VoxelMap, from the prediction:       clusters by the angle criterion, small
+//!    Gauss-Newton on SE(3), Geman-McClure       ones dropped as noise
+//!    weights, matches within 3 sigma,          v
+//!    sigma = AdaptiveThreshold                edges / planar points by smoothness, 6
+//!        v                                      sectors a ring, flat points on ground
+//!  degeneracy: eigenvalues of the point-to-    v
+//!    plane normal equations at the solution;  scan-to-scan against the last sweep:
+//!    weak directions keep the prediction        ground planes -> z, roll, pitch; then
+//!    (ICP re-solved with projected updates)     edge lines -> x, y, yaw
+//!        |                                     v
+//!        |                                    scan-to-map: edges, surfaces against the
+//!        |                                      keyframes' local map (k-d trees), 6 DoF;
+//!        |                                      weak directions keep the prediction
+//!        v                                     v
+//!  OdometryEstimate { pose, covariance, keyframe, degenerate, .. }
+//!        |                                     |
+//!        +--> VoxelMap += frame at pose;       +--> a keyframe's features enter the
+//!             voxels beyond max range dropped       local map; far keyframes dropped
 //! ```
 //!
-//! Registry: [`OdometryKind`] (`icp`) with [`OdometryKind::build`]. The implementation `icp`
-//! ([`IcpOdometry`]) follows the KISS-ICP recipe (Vizzo et al., "KISS-ICP: In Defense of
-//! Point-to-Point ICP", RA-L 2023); its doc lists where it departs from it.
+//! Registry: [`OdometryKind`] (`icp`, `feature`) with [`OdometryKind::build`]. The
+//! implementation `icp` ([`IcpOdometry`]) follows the KISS-ICP recipe (Vizzo et al.,
+//! "KISS-ICP: In Defense of Point-to-Point ICP", RA-L 2023); `feature` ([`FeatureOdometry`])
+//! the LeGO-LOAM recipe (Shan and Englot, "LeGO-LOAM: Lightweight and Ground-Optimized Lidar
+//! Odometry and Mapping on Variable Terrain", IROS 2018). Each one's doc lists where it departs
+//! from its recipe.
 
 mod deskew;
 pub mod feature;
@@ -121,14 +136,18 @@ pub enum OdometryKind {
     /// Point-to-point ICP against a voxel-hash local map, the KISS-ICP recipe ([`IcpOdometry`]).
     #[default]
     Icp,
+    /// Edge and planar features, ground-optimized two-step scan-to-scan and scan-to-map, the
+    /// LeGO-LOAM recipe ([`FeatureOdometry`]).
+    Feature,
 }
 
 impl OdometryKind {
-    pub const ALL: [OdometryKind; 1] = [OdometryKind::Icp];
+    pub const ALL: [OdometryKind; 2] = [OdometryKind::Icp, OdometryKind::Feature];
 
     pub fn name(self) -> &'static str {
         match self {
             OdometryKind::Icp => "icp",
+            OdometryKind::Feature => "feature",
         }
     }
 
@@ -136,6 +155,7 @@ impl OdometryKind {
     pub fn build(self) -> Box<dyn Odometry> {
         match self {
             OdometryKind::Icp => Box::new(IcpOdometry::new(IcpParams::default())),
+            OdometryKind::Feature => Box::new(FeatureOdometry::new(FeatureParams::default())),
         }
     }
 }

@@ -209,7 +209,8 @@ fn registry_names_and_serde() {
         assert_eq!(kind.build().name(), kind.name());
         assert_eq!(from_name(kind.name()), Some(kind));
     }
-    assert_eq!(from_name("feature"), None);
+    assert_eq!(from_name("feature"), Some(OdometryKind::Feature));
+    assert_eq!(from_name("loam"), None);
     assert_eq!(OdometryKind::default(), OdometryKind::Icp);
 }
 
