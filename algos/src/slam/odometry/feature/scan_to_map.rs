@@ -12,7 +12,9 @@
 //! farthest within `max_neighbour_m`; an edge matches the line through their centroid along
 //! their principal direction when its variance exceeds `line_ratio` times the second; a
 //! surface matches the plane of their smallest principal direction when each of them lies
-//! within `plane_tolerance_m` of it. Weights are LOAM's `1 - 0.9 |e|` (edges) and
+//! within `plane_tolerance_m` of it and they spread at least `min_plane_spread_m` in the
+//! second direction (an addition to LOAM: neighbours on one ring of the ground are a line,
+//! whose smallest direction is any across it). Weights are LOAM's `1 - 0.9 |e|` (edges) and
 //! `1 - 0.9 |e| / sqrt(|p|)` (surfaces). Gauss-Newton in the constrained directions (see
 //! [`NormalEquations::step`]) until the step is below `convergence_rad` and `convergence_m`.
 
@@ -36,6 +38,9 @@ pub struct ScanToMapParams {
     pub line_ratio: f64,
     /// Largest distance of a surface's neighbours to their plane [m].
     pub plane_tolerance_m: f64,
+    /// Smallest second principal standard deviation of a surface's neighbours [m]: below it
+    /// they lie on a line (one ring of the ground), whose plane is ambiguous.
+    pub min_plane_spread_m: f64,
     /// Voxel of the edges, of the sweep and of the map [m].
     pub edge_voxel_m: f64,
     /// Voxel of the surfaces, of the sweep and of the map [m].
@@ -60,6 +65,7 @@ impl Default for ScanToMapParams {
             max_neighbour_m: 1.0,
             line_ratio: 3.0,
             plane_tolerance_m: 0.2,
+            min_plane_spread_m: 0.1,
             edge_voxel_m: 0.2,
             surface_voxel_m: 0.4,
             map_radius_m: 50.0,
@@ -191,8 +197,10 @@ impl LocalMap {
             if !self.neighbourhood(&self.surfaces, &q, max_d2, &mut near, &mut nb) {
                 continue;
             }
-            let (c, _, [n, _, _]) = principal(&nb);
-            if nb.iter().any(|m| n.dot(&(m - c)).abs() > p.plane_tolerance_m) {
+            let (c, [_, l1, _], [n, _, _]) = principal(&nb);
+            if l1 < p.min_plane_spread_m.powi(2)
+                || nb.iter().any(|m| n.dot(&(m - c)).abs() > p.plane_tolerance_m)
+            {
                 continue;
             }
             let e = n.dot(&(q - c));
