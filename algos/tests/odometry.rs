@@ -1,6 +1,6 @@
-//! LiDAR odometry (`icp`) on constructed scenes: sweeps ray-cast while the sensor moves
-//! ([`SyntheticLidar::scan_moving`], 32 x 1024 rays, 2 cm range noise), 10 Hz, ground truth
-//! from the trajectory. Each bound states what was measured; the tests print the measured
+//! LiDAR odometry (`icp`; `feature` on the same sweeps, tests `feature_*`) on constructed
+//! scenes: sweeps ray-cast while the sensor moves ([`SyntheticLidar::scan_moving`], 32 x 1024
+//! rays, 2 cm range noise), 10 Hz, ground truth from the trajectory. Each bound states what was measured; the tests print the measured
 //! values (`cargo test --test odometry -- --nocapture`).
 //!
 //! The drives get a wheel prior with a bias (speed 4 to 5 % high, a yaw-rate offset), as a CAV
@@ -14,8 +14,10 @@ use rand_chacha::ChaCha8Rng;
 use slammot_algos::geometry::lie::LieGroup;
 use slammot_algos::geometry::{OrientedBox, PointCloud, Pose2, Se3};
 use slammot_algos::perception::synthetic::{car, wall, SceneBox, SyntheticLidar};
+use slammot_algos::slam::odometry::feature::RangeImageParams;
 use slammot_algos::slam::odometry::{
-    wheel_twist, IcpOdometry, IcpParams, MotionPrior, Odometry, OdometryEstimate,
+    wheel_twist, FeatureOdometry, FeatureParams, IcpOdometry, IcpParams, MotionPrior, Odometry,
+    OdometryEstimate,
 };
 
 const PERIOD_S: f64 = 0.1;
@@ -317,4 +319,112 @@ fn same_sweeps_give_bit_identical_estimates() {
     a.reset();
     assert_eq!(first, once(&mut a), "after reset");
     assert_eq!(first, once(&mut IcpOdometry::new(IcpParams::default())), "a second instance");
+}
+
+/// The `feature` stage for the sweeps of [`lidar`]: 32 rings, 1024 columns.
+fn feature_params() -> FeatureParams {
+    let l = lidar();
+    let beams = RangeImageParams {
+        channels: l.channels,
+        columns: l.azimuth_steps,
+        min_elevation_deg: l.min_elevation_deg,
+        max_elevation_deg: l.max_elevation_deg,
+        ..Default::default()
+    };
+    FeatureParams { beams, ..Default::default() }
+}
+
+#[test]
+fn feature_straight_drive_past_a_street() {
+    // The drive, prior and bounds of `straight_drive_past_a_street`.
+    let (speed, yaw_rate, sweeps) = (10.5, 0.01, 26);
+    let wheel = MotionPrior::Wheel { speed_mps: speed, yaw_rate_radps: yaw_rate };
+    let mut odom = FeatureOdometry::new(feature_params());
+    let run = Run::new(&mut odom, &straight(10.0), sweeps, &street(), &|_| Some(wheel));
+    let (pos_m, yaw_rad) = run.final_error();
+    let dist_m = run.distance_m();
+    let (prior_m, _) = final_error(&dead_reckoning(speed, yaw_rate, sweeps), &run);
+    let keys = run.estimates.iter().filter(|e| e.keyframe).count();
+    println!("feature straight: {dist_m:.1} m, error {pos_m:.4} m, yaw {yaw_rad:.5} rad, prior alone {prior_m:.3} m, {keys} keyframes");
+    // Measured: 0.024 m (0.095 % of 25 m), yaw 0.05 mrad, prior alone 1.29 m, 16 keyframes
+    // (icp on the same sweeps: 0.119 m, 0.95 mrad). Bounds: three times the position error,
+    // and 1 mrad of yaw.
+    assert!(pos_m < 0.003 * dist_m, "position error {pos_m} m over {dist_m} m");
+    assert!(yaw_rad < 0.001, "yaw error {yaw_rad} rad");
+    assert!(pos_m < 0.2 * prior_m);
+    assert!(run.estimates.iter().all(|e| !e.degenerate), "a street is no degenerate scene");
+    // Keyframes every metre: the first sweep and most others at 1 m a sweep.
+    assert!(run.estimates[0].keyframe && keys >= 10, "{keys} keyframes");
+}
+
+#[test]
+fn feature_constant_radius_turn_past_city_blocks() {
+    // The turn, prior and bounds of `constant_radius_turn_past_city_blocks`.
+    let (speed, yaw_rate, sweeps) = (8.4, 0.42, 30);
+    let turn = circle(20.0, 8.0);
+    let scene = blocks_along(&turn, 3.0);
+    let wheel = MotionPrior::Wheel { speed_mps: speed, yaw_rate_radps: yaw_rate };
+    let mut odom = FeatureOdometry::new(feature_params());
+    let run = Run::new(&mut odom, &turn, sweeps, &scene, &|_| Some(wheel));
+    let (pos_m, yaw_rad) = run.final_error();
+    let dist_m = run.distance_m();
+    let (prior_m, prior_yaw_rad) = final_error(&dead_reckoning(speed, yaw_rate, sweeps), &run);
+    println!("feature turn: {dist_m:.1} m, error {pos_m:.4} m, yaw {yaw_rad:.5} rad, prior alone {prior_m:.3} m, {prior_yaw_rad:.4} rad");
+    // Measured: 0.025 m (0.11 % of 23.2 m), yaw 0.23 mrad (icp: 0.119 m, 0.62 mrad). Bounds:
+    // about three times the position error, four times the yaw error.
+    assert!(pos_m < 0.003 * dist_m, "position error {pos_m} m over {dist_m} m");
+    assert!(yaw_rad < 0.001, "yaw error {yaw_rad} rad");
+    assert!(run.estimates.iter().all(|e| !e.degenerate));
+}
+
+#[test]
+fn feature_flat_ground_alone_is_degenerate_and_follows_the_prior() {
+    // As `flat_ground_alone_is_degenerate_and_follows_the_prior`: truth 10 m/s straight, prior
+    // 9 m/s turning at 0.1 rad/s, nothing but the ground.
+    let (speed, yaw_rate, sweeps) = (9.0, 0.1, 6);
+    let wheel = MotionPrior::Wheel { speed_mps: speed, yaw_rate_radps: yaw_rate };
+    let mut odom = FeatureOdometry::new(feature_params());
+    let run = Run::new(&mut odom, &straight(10.0), sweeps, &[], &|_| Some(wheel));
+    let mut worst = [0.0f64; 4];
+    for (k, e) in run.estimates.iter().enumerate().skip(1) {
+        assert!(e.degenerate, "sweep {k} not flagged");
+        let prior = dead_reckoning(speed, yaw_rate, k + 1);
+        let d = prior.between(&e.pose);
+        let (roll, pitch, _) = e.pose.rotation.euler_angles();
+        let got = [
+            d.translation_m.xy().norm(),
+            yaw(&d).abs(),
+            e.pose.translation_m.z.abs(),
+            roll.abs().max(pitch.abs()),
+        ];
+        for (w, g) in worst.iter_mut().zip(got) {
+            *w = w.max(g);
+        }
+    }
+    println!("feature flat ground: off the prior by {:.2e} m (x, y), {:.2e} rad (yaw); z {:.2e} m, roll / pitch {:.2e} rad", worst[0], worst[1], worst[2], worst[3]);
+    // x, y and yaw are the prior's (measured within 6.5e-7 m and 3.5e-8 rad); z, roll and pitch
+    // come from the ground (measured 2.7e-4 m and 1.1e-4 rad: scan-to-map stops at steps below
+    // 0.05 deg, 8.7e-4 rad; icp: 1.6e-4 m, 2.6e-5 rad).
+    assert!(worst[0] < 1e-5 && worst[1] < 1e-6, "x, y, yaw off the prior: {worst:?}");
+    assert!(worst[2] < 1e-3 && worst[3] < 3e-4, "z, roll, pitch off the ground: {worst:?}");
+}
+
+#[test]
+fn feature_deskewing_removes_the_distortion_of_a_fast_turn() {
+    // As `deskewing_removes_the_distortion_of_a_fast_turn`: 5 m radius at 8 m/s (1.6 rad/s),
+    // the wheel prior with the first sweep only.
+    let turn = circle(5.0, 8.0);
+    let scene = blocks_along(&turn, 3.0);
+    let wheel = MotionPrior::Wheel { speed_mps: 8.0, yaw_rate_radps: 1.6 };
+    let errors = [true, false].map(|deskew| {
+        let mut odom = FeatureOdometry::new(FeatureParams { deskew, ..feature_params() });
+        Run::new(&mut odom, &turn, 15, &scene, &|k| (k == 0).then_some(wheel)).final_error()
+    });
+    let [(with_m, with_rad), (without_m, without_rad)] = errors;
+    println!("feature fast turn: deskewed {with_m:.4} m {with_rad:.5} rad; raw {without_m:.4} m {without_rad:.5} rad");
+    // Measured over 11.2 m and 2.2 rad: deskewed 0.029 m, 0.62 mrad; raw 0.335 m, 55 mrad
+    // (icp: deskewed 0.173 m, 1.8 mrad; raw 0.346 m, 55 mrad).
+    assert!(without_rad > 10.0 * with_rad, "yaw: {with_rad} deskewed, {without_rad} raw");
+    assert!(without_m > 5.0 * with_m, "position: {with_m} deskewed, {without_m} raw");
+    assert!(with_rad < 0.002 && with_m < 0.06, "deskewed: {with_m} m, {with_rad} rad");
 }
