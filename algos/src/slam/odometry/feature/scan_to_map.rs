@@ -123,9 +123,10 @@ impl LocalMap {
         self.keyframes.is_empty()
     }
 
-    /// Map points (edges, surfaces) of the local map as last built.
+    /// Feature points (edges, surfaces) of the stored keyframes.
     pub fn len(&self) -> (usize, usize) {
-        (self.edges.len(), self.surfaces.len())
+        let edges = self.keyframes.iter().map(|k| k.edges.len()).sum();
+        (edges, self.keyframes.iter().map(|k| k.surfaces.len()).sum())
     }
 
     /// The sweep's features (sensor frame) enter as a keyframe at `pose`.
