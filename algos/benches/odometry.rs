@@ -1,14 +1,19 @@
-//! Frames per second of the `icp` odometry on synthetic sweeps of 64 x 1024 rays (about one
-//! OPV2V sweep) taken while driving at 10 m/s down a street (building faces, parked cars), 10
-//! Hz, with a wheel prior. Single-threaded (the stage is). Criterion reports frames/s (one
-//! element = one sweep); each sample registers sweeps 1 to 10 from the state after sweep 0.
+//! Frames per second of the `icp` and `feature` odometry stages on the same synthetic sweeps of
+//! 64 x 1024 rays (about one OPV2V sweep) taken while driving at 10 m/s down a street (building
+//! faces, parked cars), 10 Hz, with a wheel prior. Single-threaded (the stages are). Criterion
+//! reports frames/s (one element = one sweep); each sample registers sweeps 1 to 10 from the
+//! state after sweep 0. The `feature` stage's range image is 64 x 1024, the synthetic
+//! sensor's layout (its default, 2048 columns, is the OPV2V sensor's firing rate).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use slammot_algos::geometry::{OrientedBox, PointCloud, Pose2};
 use slammot_algos::perception::synthetic::{car, wall, SceneBox, SyntheticLidar};
-use slammot_algos::slam::odometry::{IcpOdometry, IcpParams, MotionPrior, Odometry};
+use slammot_algos::slam::odometry::feature::RangeImageParams;
+use slammot_algos::slam::odometry::{
+    FeatureOdometry, FeatureParams, IcpOdometry, IcpParams, MotionPrior, Odometry,
+};
 
 const SWEEPS: usize = 11;
 
@@ -47,6 +52,11 @@ fn bench(c: &mut Criterion) {
     let mut primed = IcpOdometry::new(IcpParams::default());
     primed.process(&clouds[0], Some(&prior));
     eprintln!("map after the first sweep: {} points", primed.map().len());
+    let beams = RangeImageParams { channels: 64, columns: 1024, ..Default::default() };
+    let mut primed_feature = FeatureOdometry::new(FeatureParams { beams, ..Default::default() });
+    primed_feature.process(&clouds[0], Some(&prior));
+    let (edges, surfaces) = primed_feature.map().len();
+    eprintln!("feature map after the first sweep: {edges} edge and {surfaces} surface points");
 
     let mut g = c.benchmark_group("odometry");
     g.throughput(Throughput::Elements((SWEEPS - 1) as u64));
@@ -54,6 +64,12 @@ fn bench(c: &mut Criterion) {
     g.bench_function("icp_64x1024", |b| {
         b.iter(|| {
             let mut odom = primed.clone();
+            clouds[1..].iter().map(|cl| odom.process(cl, Some(&prior)).iterations).sum::<u32>()
+        })
+    });
+    g.bench_function("feature_64x1024", |b| {
+        b.iter(|| {
+            let mut odom = primed_feature.clone();
             clouds[1..].iter().map(|cl| odom.process(cl, Some(&prior)).iterations).sum::<u32>()
         })
     });
