@@ -60,6 +60,7 @@ use super::voxel::voxel_downsample;
 use super::{twist_of, MotionPrior, Odometry, OdometryEstimate};
 use crate::geometry::lie::{Covariance, LieGroup, Tangent};
 use crate::geometry::{PointCloud, Se3};
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// Parameters of [`FeatureOdometry`]; the defaults are LeGO-LOAM's, for the OPV2V LiDAR.
@@ -108,6 +109,15 @@ struct Last {
     sweep: PreviousSweep,
 }
 
+/// What matching made of a sweep after the first.
+struct Matched {
+    estimate: OdometryEstimate,
+    /// Registered to the local map (possibly degenerate).
+    registered: bool,
+    /// No local map around the pose: the sweep seeds it.
+    seed: bool,
+}
+
 /// LeGO-LOAM-style odometry (see the module doc).
 #[derive(Debug, Clone)]
 pub struct FeatureOdometry {
@@ -136,6 +146,67 @@ impl FeatureOdometry {
         extract(&img, &labels, &p.extraction)
     }
 
+    /// Steps 5 to 8 on a sweep after the first: scan-to-scan from the predicted motion `delta`,
+    /// scan-to-map from its result, the degeneracy remapping onto `prediction` and the
+    /// covariance. Without a local map around the pose, the scan-to-scan pose, flagged
+    /// degenerate.
+    fn match_sweep(
+        &mut self,
+        features: &Features,
+        last: &Last,
+        delta: &Se3,
+        prediction: &Se3,
+        edges: &[Vector3<f64>],
+        surfaces: &[Vector3<f64>],
+    ) -> Matched {
+        let deg_params = self.params.degeneracy;
+        let eigen_ratio = deg_params.eigen_ratio;
+        let assoc = associate(features, &last.sweep, delta, &self.params.scan_to_scan, eigen_ratio);
+        let guess = last.pose * assoc.motion;
+        let mut out = Matched {
+            estimate: OdometryEstimate {
+                stamp_ns: 0,
+                pose: *prediction,
+                covariance: deg_params.prior_covariance(),
+                keyframe: false,
+                degenerate: true,
+                iterations: assoc.iterations,
+                correspondences: 0,
+            },
+            registered: false,
+            seed: false,
+        };
+        if !finite_pose(&guess) {
+            return out;
+        }
+        out.estimate.pose = guess;
+        self.map.select(&guess.translation_m);
+        out.seed = self.map.selected_is_empty();
+        if out.seed {
+            return out;
+        }
+        let sol = self.map.register(edges, surfaces, &guess, eigen_ratio);
+        out.estimate.iterations += sol.iterations;
+        out.estimate.correspondences = sol.last.count as u32;
+        if sol.last.count < self.params.scan_to_map.min_correspondences || !finite_pose(&sol.pose) {
+            return out;
+        }
+        let ne = &sol.last;
+        let sigma2 = ne.sigma2(deg_params.min_sigma_m.powi(2));
+        let deg = decompose(&ne.h, sigma2, ne.lever_m(), ne.count, &deg_params);
+        out.estimate.pose = if deg.degenerate_dims > 0 {
+            // In the weak directions, back to the prediction.
+            let off = prediction.between(&sol.pose).log();
+            *prediction * Se3::exp(&(deg.projection * off))
+        } else {
+            sol.pose
+        };
+        out.estimate.covariance = deg.covariance;
+        out.estimate.degenerate = deg.degenerate_dims > 0;
+        out.registered = true;
+        out
+    }
+
     fn is_keyframe(&mut self, first: bool, pose: &Se3) -> bool {
         let rel = self.keyframe.between(pose);
         let yaw_rad = rel.rotation.euler_angles().2.abs();
@@ -156,71 +227,45 @@ impl Odometry for FeatureOdometry {
     }
 
     fn process(&mut self, cloud: &PointCloud, prior: Option<&MotionPrior>) -> OdometryEstimate {
-        let first = self.last.is_none();
-        let (last_pose, dt_s) = self.last.as_ref().map_or((Se3::IDENTITY, 0.0), |l| {
+        let last = self.last.take();
+        let (last_pose, dt_s) = last.as_ref().map_or((Se3::IDENTITY, 0.0), |l| {
             (l.pose, (cloud.stamp_ns.saturating_sub(l.stamp_ns)) as f64 * 1e-9)
         });
-        let (twist, delta) = predict(self.last.as_ref().map(|l| &l.twist), dt_s, prior);
+        let (twist, delta) = predict(last.as_ref().map(|l| &l.twist), dt_s, prior);
         let prediction = last_pose * delta;
         let features = self.features(cloud, &twist);
         let smp = self.params.scan_to_map;
         let edges = voxel_downsample(&features.less_edges.points, smp.edge_voxel_m);
         let surfaces = voxel_downsample(&features.surfaces.points, smp.surface_voxel_m);
-        let deg_params = self.params.degeneracy;
-        let mut out = OdometryEstimate {
-            stamp_ns: cloud.stamp_ns,
-            pose: prediction,
-            covariance: if first {
-                Covariance::<6>::zeros()
-            } else {
-                deg_params.prior_covariance()
+        // The first sweep defines the frame; without a local map around the pose (the first
+        // sweep, or after driving off the map), the sweep seeds one at its pose.
+        let matched = match &last {
+            Some(l) => self.match_sweep(&features, l, &delta, &prediction, &edges, &surfaces),
+            None => Matched {
+                estimate: OdometryEstimate {
+                    stamp_ns: 0,
+                    pose: Se3::IDENTITY,
+                    covariance: Covariance::<6>::zeros(),
+                    keyframe: false,
+                    degenerate: surfaces.is_empty(),
+                    iterations: 0,
+                    correspondences: 0,
+                },
+                registered: false,
+                seed: true,
             },
-            keyframe: false,
-            degenerate: !first || surfaces.is_empty(),
-            iterations: 0,
-            correspondences: 0,
         };
-        let mut registered = false;
-        if let Some(last) = &self.last {
-            // Scan-to-scan, then scan-to-map from its result.
-            let eigen_ratio = deg_params.eigen_ratio;
-            let assoc =
-                associate(&features, &last.sweep, &delta, &self.params.scan_to_scan, eigen_ratio);
-            let guess = last_pose * assoc.motion;
-            out.iterations = assoc.iterations;
-            if finite_pose(&guess) {
-                out.pose = guess;
-            }
-            if !self.map.is_empty() && finite_pose(&guess) {
-                self.map.select(&guess.translation_m);
-                let sol = self.map.register(&edges, &surfaces, &guess, eigen_ratio);
-                out.iterations += sol.iterations;
-                out.correspondences = sol.last.count as u32;
-                if sol.last.count >= smp.min_correspondences && finite_pose(&sol.pose) {
-                    let floor_m2 = deg_params.min_sigma_m.powi(2);
-                    let ne = &sol.last;
-                    let deg =
-                        decompose(&ne.h, ne.sigma2(floor_m2), ne.lever_m(), ne.count, &deg_params);
-                    out.pose = if deg.degenerate_dims > 0 {
-                        let off = prediction.between(&sol.pose).log();
-                        prediction * Se3::exp(&(deg.projection * off))
-                    } else {
-                        sol.pose
-                    };
-                    out.covariance = deg.covariance;
-                    out.degenerate = deg.degenerate_dims > 0;
-                    registered = true;
-                }
-            }
-        }
-        out.keyframe = self.is_keyframe(first, &out.pose);
-        if (self.map.is_empty() || (registered && out.keyframe)) && !surfaces.is_empty() {
+        let mut out = OdometryEstimate { stamp_ns: cloud.stamp_ns, ..matched.estimate };
+        out.keyframe = self.is_keyframe(last.is_none(), &out.pose);
+        if (matched.seed || (matched.registered && out.keyframe)) && !surfaces.is_empty() {
             self.map.add_keyframe(&out.pose, &edges, &surfaces);
         }
-        let twist = if first { twist } else { twist_of(&last_pose.between(&out.pose), dt_s) };
-        // An interval of zero keeps the twist it had.
-        let twist =
-            if dt_s > 0.0 || first { twist } else { self.last.as_ref().map_or(twist, |l| l.twist) };
+        let twist = match &last {
+            None => twist,
+            Some(_) if dt_s > 0.0 => twist_of(&last_pose.between(&out.pose), dt_s),
+            // An interval of zero keeps the twist it had.
+            Some(l) => l.twist,
+        };
         let sweep = PreviousSweep::new(&features);
         self.last = Some(Last { stamp_ns: cloud.stamp_ns, pose: out.pose, twist, sweep });
         out

@@ -123,6 +123,11 @@ impl LocalMap {
         self.keyframes.is_empty()
     }
 
+    /// No map points around the position of the last [`select`](Self::select).
+    pub fn selected_is_empty(&self) -> bool {
+        self.edges.len() + self.surfaces.len() == 0
+    }
+
     /// Feature points (edges, surfaces) of the stored keyframes.
     pub fn len(&self) -> (usize, usize) {
         let edges = self.keyframes.iter().map(|k| k.edges.len()).sum();

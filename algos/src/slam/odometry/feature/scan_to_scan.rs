@@ -99,7 +99,7 @@ pub fn associate(
     let max_d2 = p.max_match_m * p.max_match_m;
     let ground = |pose: &Se3, iteration: u32| {
         let mut ne = NormalEquations::at(pose);
-        for (pt, _) in current.ground_flats.points.iter().zip(&current.ground_flats.rings) {
+        for pt in &current.ground_flats.points {
             let q = pose.transform_point(pt);
             let Some((a, n)) = plane_of(&previous.ground, &q, p.ring_window, max_d2) else {
                 continue;
