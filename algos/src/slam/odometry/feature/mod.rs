@@ -36,6 +36,15 @@
 //! (LOAM re-projects with the estimated one); the mount angle of the ground test is zero (a
 //! level sensor); weak directions are found at every Gauss-Newton iteration and the final
 //! pose remapped to the prediction there (LOAM fixes the projection at the first iteration).
+//!
+//! Known limitation (measured on the corridor of the `icp` tests, two flat walls, 32 x 1024
+//! rays): the range-difference smoothness is large on a flat wall seen at a grazing angle
+//! (roughly 15 to 30 degrees between beam and wall at 0.35 degrees between columns; fewer at
+//! finer columns), so such walls give edges. They keep their bearing from the sensor sweep
+//! after sweep, and their point-to-line residuals hold the motion along a featureless corridor
+//! near zero instead of leaving it to the prior: x fell 2.2 m behind the truth over 7 m (the
+//! biased prior alone 0.7 m), and the sweeps were not flagged degenerate (smallest scaled
+//! eigenvalue 0.05 of the largest, the threshold 0.01). The `icp` stage flags that corridor.
 
 pub mod features;
 mod normal_equations;
