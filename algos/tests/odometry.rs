@@ -402,7 +402,7 @@ fn feature_flat_ground_alone_is_degenerate_and_follows_the_prior() {
         }
     }
     println!("feature flat ground: off the prior by {:.2e} m (x, y), {:.2e} rad (yaw); z {:.2e} m, roll / pitch {:.2e} rad", worst[0], worst[1], worst[2], worst[3]);
-    // x, y and yaw are the prior's (measured within 6.5e-7 m and 3.5e-8 rad); z, roll and pitch
+    // x, y and yaw are the prior's (measured within 6.3e-7 m and 3.2e-8 rad); z, roll and pitch
     // come from the ground (measured 2.7e-4 m and 1.1e-4 rad: scan-to-map stops at steps below
     // 0.05 deg, 8.7e-4 rad; icp: 1.6e-4 m, 2.6e-5 rad).
     assert!(worst[0] < 1e-5 && worst[1] < 1e-6, "x, y, yaw off the prior: {worst:?}");
@@ -422,7 +422,7 @@ fn feature_deskewing_removes_the_distortion_of_a_fast_turn() {
     });
     let [(with_m, with_rad), (without_m, without_rad)] = errors;
     println!("feature fast turn: deskewed {with_m:.4} m {with_rad:.5} rad; raw {without_m:.4} m {without_rad:.5} rad");
-    // Measured over 11.2 m and 2.2 rad: deskewed 0.029 m, 0.62 mrad; raw 0.335 m, 55 mrad
+    // Measured over 11.2 m and 2.2 rad: deskewed 0.030 m, 0.63 mrad; raw 0.335 m, 55 mrad
     // (icp: deskewed 0.173 m, 1.8 mrad; raw 0.346 m, 55 mrad).
     assert!(without_rad > 10.0 * with_rad, "yaw: {with_rad} deskewed, {without_rad} raw");
     assert!(without_m > 5.0 * with_m, "position: {with_m} deskewed, {without_m} raw");

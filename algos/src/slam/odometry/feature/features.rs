@@ -18,8 +18,10 @@
 //! the first `flats_per_sector` ground points below `flat_threshold` are flat points. Each
 //! selected point excludes its neighbours within `neighbours` places (unless a gap of more
 //! than `occlusion_columns` columns lies between). Every sector point that is no edge is a
-//! less-flat (surface) point.
+//! less-flat (surface) point; those of a ring are downsampled to one per `surface_voxel_m`
+//! voxel (the first in column order).
 
+use super::super::voxel::voxel_downsample;
 use super::range_image::RangeImage;
 use super::segment::Label;
 use nalgebra::Vector3;
@@ -44,6 +46,8 @@ pub struct ExtractionParams {
     pub occlusion_columns: usize,
     /// Relative range step to both neighbours that is a beam parallel to the surface.
     pub parallel_ratio: f64,
+    /// Voxel of the less-flat points, ring by ring [m].
+    pub surface_voxel_m: f64,
 }
 
 impl Default for ExtractionParams {
@@ -59,6 +63,7 @@ impl Default for ExtractionParams {
             occlusion_m: 0.3,
             occlusion_columns: 10,
             parallel_ratio: 0.02,
+            surface_voxel_m: 0.2,
         }
     }
 }
@@ -171,6 +176,7 @@ fn extract_ring(
     }
     let ground = |k: usize| labels[seq[k]] == Label::Ground;
     let mut order = Vec::new();
+    let (mut surfaces, mut ground_surfaces) = (Vec::new(), Vec::new());
     for s in 0..p.sectors {
         let sp = start + (end - start) * s / p.sectors;
         let ep = start + (end - start) * (s + 1) / p.sectors;
@@ -213,12 +219,19 @@ fn extract_ring(
         }
         for k in sp..ep {
             if pick[k] != Pick::Edge {
-                out.surfaces.push(img.points[seq[k]], img.ring[seq[k]]);
+                surfaces.push(img.points[seq[k]]);
                 if ground(k) {
-                    out.ground_surfaces.push(img.points[seq[k]], img.ring[seq[k]]);
+                    ground_surfaces.push(img.points[seq[k]]);
                 }
             }
         }
+    }
+    let ring = img.ring[seq[0]];
+    for p in voxel_downsample(&surfaces, p.surface_voxel_m) {
+        out.surfaces.push(p, ring);
+    }
+    for p in voxel_downsample(&ground_surfaces, p.surface_voxel_m) {
+        out.ground_surfaces.push(p, ring);
     }
 }
 

@@ -43,15 +43,17 @@ impl KdCloud {
     }
 
     /// The (up to) `k` nearest points to `q` within a squared distance `max_d2` [m^2], as
-    /// `(index, squared distance)`, nearest first.
+    /// `(index, squared distance)`, nearest first (equally near ones in index order).
     pub fn nearest(&self, q: &Vector3<f64>, k: usize, max_d2: f64, out: &mut Vec<(usize, f64)>) {
         out.clear();
         let (Some(tree), Some(k)) = (&self.tree, NonZeroUsize::new(k)) else { return };
         if !q.iter().all(|v| v.is_finite()) {
             return;
         }
-        let found = tree.nearest_n_within::<SquaredEuclidean>(&[q.x, q.y, q.z], max_d2, k, true);
+        let found = tree.nearest_n_within::<SquaredEuclidean>(&[q.x, q.y, q.z], max_d2, k, false);
         out.extend(found.into_iter().map(|n| (n.item as usize, n.distance)));
+        // Nearest first, equally near ones by index.
+        out.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
     }
 }
 
