@@ -35,7 +35,11 @@
 //! keyframes); the sweep is deskewed once, before projection, with the predicted motion
 //! (LOAM re-projects with the estimated one); the mount angle of the ground test is zero (a
 //! level sensor); weak directions are found at every Gauss-Newton iteration and the final
-//! pose remapped to the prediction there (LOAM fixes the projection at the first iteration).
+//! pose remapped to the prediction there (LOAM fixes the projection at the first iteration);
+//! the ground step matches the flat points against the previous sweep's ground less-flat
+//! points only (LeGO-LOAM: against all its less-flat points); a map surface needs neighbours
+//! spread in two directions (an addition, see [`scan_to_map`]); keyframes by distance or yaw,
+//! 1 m or 10 degrees by default (LeGO-LOAM: by distance alone, 0.3 m).
 //!
 //! Known limitation (measured on the corridor of the `icp` tests, two flat walls, 32 x 1024
 //! rays): the range-difference smoothness is large on a flat wall seen at a grazing angle
@@ -72,7 +76,8 @@ use crate::geometry::{PointCloud, Se3};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-/// Parameters of [`FeatureOdometry`]; the defaults are LeGO-LOAM's, for the OPV2V LiDAR.
+/// Parameters of [`FeatureOdometry`]; the defaults are LeGO-LOAM's, for the OPV2V LiDAR, but
+/// for the keyframes (see the module doc).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FeatureParams {
     /// The sensor's beam layout and the range limits.

@@ -3,9 +3,9 @@
 //! of freedom.
 //!
 //! The local map is the features of the last `map_keyframes` keyframes within `map_radius_m`
-//! of the pose (LeGO-LOAM's recent-keyframe map, used without loop closure), in the map frame,
-//! edges downsampled at `edge_voxel_m` and surfaces at `surface_voxel_m`, each in a k-d tree;
-//! it is rebuilt when that set of keyframes changes. Keyframes beyond `map_radius_m` of a new
+//! of the pose (LeGO-LOAM's 50 keyframes and 50 m), in the map frame, edges downsampled at
+//! `edge_voxel_m` and surfaces at `surface_voxel_m`, each in a k-d tree; it is rebuilt when
+//! that set of keyframes changes. Keyframes beyond `map_radius_m` of a new
 //! keyframe are forgotten.
 //!
 //! Correspondences (LOAM's mapping): the `neighbours` nearest map points of a feature, the
