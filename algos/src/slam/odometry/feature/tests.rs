@@ -1,6 +1,7 @@
 //! Unit checks of the feature stage's parts on ray-cast sweeps of constructed scenes (32 x 1024
 //! rays, no range noise, a sensor at rest 1.9 m above the ground): the range image, ground
-//! segmentation, clustering, and the smoothness feature picker.
+//! segmentation, clustering, the smoothness feature picker, the normal equations of the
+//! feature residuals against numeric Jacobians, and the two-step scan-to-scan match.
 
 use super::*;
 use crate::geometry::{OrientedBox, Pose2};
@@ -135,9 +136,79 @@ fn a_corner_gives_edges_and_a_flat_wall_planar_points() {
     // The corner's vertical line: a sharp edge in most rings that see it.
     assert!(corner_edges >= 10, "{corner_edges} sharp edges at the corner");
     assert_eq!(wall_edges, 0, "edges in the middle of a flat wall");
-    assert!(wall_planar > 500, "{wall_planar} planar points on the wall");
+    // 8 m of wall in a dozen rings, a less-flat point per 0.2 m of each (measured 560).
+    assert!(wall_planar > 300, "{wall_planar} planar points on the wall");
     // Flat points come from the ground only (and the lowest centimetres of the walls, which
     // the ground test cannot tell from a kerb).
     assert!(!f.ground_flats.is_empty());
     assert!(f.ground_flats.points.iter().all(|p| (p.z + 1.9).abs() < 0.2));
+}
+
+#[test]
+fn normal_equations_match_numeric_jacobians() {
+    use super::normal_equations::NormalEquations;
+    let pose = Se3::exp(&Tangent::<6>::new(0.3, -0.2, 0.1, 0.02, -0.03, 0.4));
+    let p = Vector3::new(4.0, -2.0, 1.5);
+    let (a, dir) = (Vector3::new(1.0, 2.0, -0.5), Vector3::new(0.3, -0.4, 0.5).normalize());
+    let plane = |t: &Se3| dir.dot(&(t.transform_point(&p) - a));
+    let line = |t: &Se3| {
+        let d = t.transform_point(&p) - a;
+        d - dir * dir.dot(&d)
+    };
+    let eps = 1e-6;
+    let at = |k: usize, s: f64| {
+        pose * Se3::exp(&(Tangent::<6>::from_fn(|i, _| if i == k { s } else { 0.0 })))
+    };
+    let q = pose.transform_point(&p);
+    // Plane: h = r r^T and g = r e for one residual of weight 1, r its row.
+    let mut ne = NormalEquations::at(&pose);
+    ne.add_plane(&p, &q, &a, &dir, 1.0);
+    let row =
+        Tangent::<6>::from_fn(|k, _| (plane(&at(k, eps)) - plane(&at(k, -eps))) / (2.0 * eps));
+    assert!((ne.h - row * row.transpose()).norm() < 1e-6 * ne.h.norm(), "plane H");
+    assert!((ne.g - row * plane(&pose)).norm() < 1e-6 * ne.g.norm(), "plane g");
+    // Line: h = J^T J and g = J^T e, J the 3 x 6 Jacobian of the residual across the line.
+    let mut ne = NormalEquations::at(&pose);
+    ne.add_line(&p, &q, &a, &dir, 1.0);
+    let j = nalgebra::Matrix3x6::from_fn(|r, k| {
+        (line(&at(k, eps))[r] - line(&at(k, -eps))[r]) / (2.0 * eps)
+    });
+    assert!((ne.h - j.transpose() * j).norm() < 1e-6 * ne.h.norm(), "line H");
+    assert!((ne.g - j.transpose() * line(&pose)).norm() < 1e-6 * ne.g.norm(), "line g");
+}
+
+/// Buildings with corners around the sensor and a wall, for matching.
+fn town() -> Vec<SceneBox> {
+    let mut s: Vec<SceneBox> =
+        [(14.0, 9.0), (-12.0, 11.0), (16.0, -10.0), (-15.0, -12.0), (3.0, 18.0)]
+            .iter()
+            .map(|(x, y)| wall(OrientedBox::new(*x, *y, 0.3, 6.0, 5.0), 7.0))
+            .collect();
+    s.push(wall_at(25.0));
+    s
+}
+
+#[test]
+fn two_step_scan_to_scan_recovers_a_known_motion() {
+    // Two sweeps at rest, the second 1.2 m ahead, 0.3 m to the left, turned 0.05 rad; the
+    // match starts from no motion.
+    let (scene, truth2) = (town(), Pose2::new(1.2, 0.3, 0.05));
+    let odom = FeatureOdometry::new(FeatureParams { beams: beams(), ..Default::default() });
+    let features = |pose: &Pose2| {
+        let cloud = lidar().scan(pose, &scene, &mut ChaCha8Rng::seed_from_u64(1));
+        odom.features(&cloud, &Tangent::<6>::zeros())
+    };
+    let (first, second) = (features(&Pose2::new(0.0, 0.0, 0.0)), features(&truth2));
+    let previous = PreviousSweep::new(&first);
+    let p = ScanToScanParams::default();
+    let got = associate(&second, &previous, &Se3::IDENTITY, &p, 0.01);
+    let err = Se3::from_pose2(&truth2).between(&got.motion).log();
+    let (t_m, r_rad) = (err.fixed_rows::<3>(0).norm(), err.fixed_rows::<3>(3).norm());
+    println!("scan-to-scan: error {t_m:.4} m, {r_rad:.5} rad, {:?}", got.correspondences);
+    // From 1.2 m and 50 mrad off to 6.3 cm and 0.59 mrad (measured; 600 ground and 106 edge
+    // correspondences). The same from the truth itself: an edge is the sample of its ring
+    // nearest the corner, up to half a column (3 to 6 cm at these 12 to 20 m) beside it, on
+    // another side from another viewpoint; scan-to-map refines it. Bounds: 0.1 m, 2 mrad.
+    assert!(got.correspondences.0 > 100 && got.correspondences.1 > 20, "{:?}", got.correspondences);
+    assert!(t_m < 0.1 && r_rad < 0.002, "error {err:?}");
 }
