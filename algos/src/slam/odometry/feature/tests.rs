@@ -212,3 +212,23 @@ fn two_step_scan_to_scan_recovers_a_known_motion() {
     assert!(got.correspondences.0 > 100 && got.correspondences.1 > 20, "{:?}", got.correspondences);
     assert!(t_m < 0.1 && r_rad < 0.002, "error {err:?}");
 }
+
+#[test]
+fn the_tree_takes_repeated_points_and_orders_neighbours() {
+    use super::tree::KdCloud;
+    // 500 copies of one point (a noise-free ground ring can repeat coordinates), then others.
+    let mut pts = vec![Vector3::new(1.0, 2.0, -1.9); 500];
+    pts.extend((0..100).map(|k| Vector3::new(k as f64 * 0.1, 0.0, -1.9)));
+    let cloud = KdCloud::new(pts.clone());
+    let mut out = Vec::new();
+    cloud.nearest(&Vector3::new(1.0, 2.0, -1.9), 5, 1.0, &mut out);
+    assert_eq!(out.len(), 5);
+    assert!(out.windows(2).all(|w| w[0].1 < w[1].1 || (w[0].1 == w[1].1 && w[0].0 < w[1].0)));
+    cloud.nearest(&Vector3::new(3.04, 0.0, -1.9), 2, 1.0, &mut out);
+    let got: Vec<usize> = out.iter().map(|(i, _)| *i).collect();
+    assert_eq!(got, vec![530, 531]);
+    cloud.nearest(&Vector3::new(f64::NAN, 0.0, 0.0), 2, 1.0, &mut out);
+    assert!(out.is_empty());
+    KdCloud::new(Vec::new()).nearest(&Vector3::zeros(), 3, 1.0, &mut out);
+    assert!(out.is_empty());
+}
