@@ -40,6 +40,7 @@ fn main() -> Result<(), BoxError> {
     let period = SimDuration::from_secs_f64(1.0 / scn.sensors.lidar.frame_rate_hz);
     let mut rng = RngStreams::new(scn.scenario.seed).stream(vehicle as u64, "lidar");
     let h = scn.sensors.lidar.mount_height_m;
+    let layout = slammot::local::lidar_layout(&scn)?;
     let mut scans: Vec<(PointCloud, MotionPrior, Pose2)> = Vec::new();
     for k in 0..sweeps {
         let t = SimTime(period.0 * k as u64);
@@ -65,7 +66,7 @@ fn main() -> Result<(), BoxError> {
         let mut best = f64::INFINITY;
         let mut final_err_m = f64::NAN;
         for _ in 0..ROUNDS {
-            let mut stage = kind.build_mounted(h);
+            let mut stage = kind.build_for(&layout);
             let start = Instant::now();
             let mut last = None;
             for (i, (cloud, prior, _)) in scans.iter().enumerate() {

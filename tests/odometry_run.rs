@@ -1,10 +1,11 @@
 //! Every CAV's odometry in a run: `tum/<cav>_odom.txt` at every sweep, ground truth at every
 //! estimate's stamp (so evo associates them with its default 10 ms tolerance), `odometry.csv`
 //! per CAV, and the ego's ATE within a stated bound, on the golden scene (the bundled
-//! intersection cut to 2 s, `[slam] odometry = "icp"`).
+//! intersection cut to 2 s), for each odometry stage.
 
 use slammot::run::{run, RunOptions};
 use slammot::scenario::load_scenario;
+use slammot_algos::slam::odometry::OdometryKind;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
@@ -28,9 +29,19 @@ fn stamps(path: &Path) -> Result<Vec<u64>, BoxError> {
 }
 
 #[test]
-fn odometry_files_and_metrics_of_every_cav() -> Result<(), BoxError> {
-    let scn = load_scenario(&golden())?;
+fn icp_odometry_files_and_metrics_of_every_cav() -> Result<(), BoxError> {
+    check_odometry(OdometryKind::Icp)
+}
+
+#[test]
+fn feature_odometry_files_and_metrics_of_every_cav() -> Result<(), BoxError> {
+    check_odometry(OdometryKind::Feature)
+}
+
+fn check_odometry(kind: OdometryKind) -> Result<(), BoxError> {
+    let mut scn = load_scenario(&golden())?;
     assert!(scn.slam.odometry.is_some(), "the golden scene runs odometry");
+    scn.slam.odometry = Some(kind);
     let tmp = tempfile::tempdir()?;
     let opts = RunOptions { out_dir: Some(tmp.path().to_path_buf()), ..RunOptions::default() };
     let out = run(&scn, &opts)?;
@@ -63,7 +74,7 @@ fn odometry_files_and_metrics_of_every_cav() -> Result<(), BoxError> {
     // The ego drives about 20 m in the 2 s; its odometry stays within 0.5 m of the truth.
     let m = &out.metrics;
     let ate = must(m, "odom_ate_rmse_m", out.seed);
-    assert!(ate < 0.5, "ego ATE RMSE {ate} m");
+    assert!(ate < 0.5, "{}: ego ATE RMSE {ate} m", kind.name());
     assert!(must(m, "odom_sweeps", out.seed) >= 15.0);
     assert!(must(m, "odom_keyframes", out.seed) >= 2.0, "the ego moved past the keyframe distance");
     Ok(())

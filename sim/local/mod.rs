@@ -28,6 +28,7 @@ use crate::kernel::RngStreams;
 use crate::scenario::Scenario;
 use crate::sensors::{SensorError, StaticIndex};
 use crate::world::{World, WorldError};
+use slammot_algos::slam::odometry::LidarLayout;
 use std::sync::Arc;
 
 /// The local products of one key, shared by the runs that have it.
@@ -51,6 +52,25 @@ pub enum LocalError {
     Sensors(#[from] SensorError),
 }
 
+/// The scenario's LiDAR as an odometry stage may know it.
+pub fn lidar_layout(scn: &Scenario) -> Result<LidarLayout, SensorError> {
+    let p = &scn.sensors.lidar;
+    let columns = crate::sensors::Lidar::new(p.clone())?.pattern().columns();
+    Ok(LidarLayout {
+        channels: p.channels as usize,
+        fov_lower_deg: p.fov_lower_deg,
+        fov_upper_deg: p.fov_upper_deg,
+        columns,
+        range_m: p.range_m,
+        mount_height_m: p.mount_height_m,
+    })
+}
+
+#[cfg(test)]
+pub(crate) fn odometry_tests_layout() -> LidarLayout {
+    odometry::tests::layout()
+}
+
 impl LocalProducts {
     /// World, static index and empty memos of `scn` at `seed`; `retain` keeps every product
     /// for the other runs of the key.
@@ -61,9 +81,9 @@ impl LocalProducts {
         let sweeps = SweepMemo::new(&streams, &world.cav_ids(), retain);
         let front_ends = Arc::new(FrontEndMemo::new(retain));
         let cavs = world.cav_ids().len();
-        let h = scn.sensors.lidar.mount_height_m;
+        let layout = lidar_layout(scn)?;
         let odometry =
-            scn.slam.odometry.map(|kind| Arc::new(OdometryMemo::new(kind, cavs, h, retain)));
+            scn.slam.odometry.map(|kind| Arc::new(OdometryMemo::new(kind, cavs, &layout, retain)));
         Ok(Self { seed, world, index, sweeps, front_ends, odometry })
     }
 

@@ -6,7 +6,9 @@
 //! The inputs (the CAV's sweep and its wheel / IMU prior) are local, so whoever asks first, the
 //! estimates are those of a run computing alone.
 
-use slammot_algos::slam::odometry::{MotionPrior, Odometry, OdometryEstimate, OdometryKind};
+use slammot_algos::slam::odometry::{
+    LidarLayout, MotionPrior, Odometry, OdometryEstimate, OdometryKind,
+};
 use slammot_algos::PointCloud;
 use std::sync::Mutex;
 
@@ -25,13 +27,12 @@ pub struct OdometryMemo {
 }
 
 impl OdometryMemo {
-    /// A fresh `kind` stage for each of `cavs` CAVs, their LiDARs `mount_height_m` above the
-    /// ground.
-    pub fn new(kind: OdometryKind, cavs: usize, mount_height_m: f64, retain: bool) -> Self {
+    /// A fresh `kind` stage for each of `cavs` CAVs, built for their LiDAR `lidar`.
+    pub fn new(kind: OdometryKind, cavs: usize, lidar: &LidarLayout, retain: bool) -> Self {
         let trackers = (0..cavs)
             .map(|_| {
                 Mutex::new(Tracker {
-                    stage: kind.build_mounted(mount_height_m),
+                    stage: kind.build_for(lidar),
                     estimates: Vec::new(),
                     last_stamp_ns: None,
                 })
@@ -89,9 +90,20 @@ impl OdometryMemo {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use slammot_algos::LidarPoint;
+
+    pub fn layout() -> LidarLayout {
+        LidarLayout {
+            channels: 64,
+            fov_lower_deg: -25.0,
+            fov_upper_deg: 2.0,
+            columns: 1024,
+            range_m: 120.0,
+            mount_height_m: 1.9,
+        }
+    }
 
     /// Points on three walls around the sensor, shifted by `dx_m` (the sensor moved by -dx).
     fn room(stamp_ns: u64, dx_m: f32) -> PointCloud {
@@ -114,8 +126,8 @@ mod tests {
 
     #[test]
     fn a_second_run_gets_the_first_runs_estimates_and_order_is_enforced() {
-        let shared = OdometryMemo::new(OdometryKind::Icp, 1, 1.9, true);
-        let alone = OdometryMemo::new(OdometryKind::Icp, 1, 1.9, false);
+        let shared = OdometryMemo::new(OdometryKind::Icp, 1, &layout(), true);
+        let alone = OdometryMemo::new(OdometryKind::Icp, 1, &layout(), false);
         let clouds: Vec<PointCloud> =
             (0..4).map(|k| room(k * 100_000_000, -0.5 * k as f32)).collect();
         // The wheels say 5 m/s: 0.5 m a sweep, as the walls move.

@@ -98,7 +98,12 @@ mod tests {
     }
 
     fn stage(prior: MotionPriorSource) -> LocalOdometry {
-        LocalOdometry::new(0, Arc::new(OdometryMemo::new(OdometryKind::Icp, 1, 1.9, false)), prior)
+        let layout = crate::local::odometry_tests_layout();
+        LocalOdometry::new(
+            0,
+            Arc::new(OdometryMemo::new(OdometryKind::Icp, 1, &layout, false)),
+            prior,
+        )
     }
 
     #[test]
