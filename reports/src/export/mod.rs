@@ -6,6 +6,7 @@
 //!  tracks        MOT-style  frame,id,x,y,l,w,score,...  py-motmetrics, TrackEval    (mot)
 //!  boxes         CSV        detections / ground truth per frame, world frame      (boxes_csv)
 //!  point clouds  KITTI .bin float32 x y z intensity, little endian                 (kitti)
+//!  odometry      KITTI poses 3x4 row-major per line    evo_ape kitti, KISS-ICP  (kitti_poses)
 //!  pose graphs   g2o        VERTEX_SE2 / EDGE_SE2                 gtsam.readG2o, g2o (g2o)
 //! ```
 //!
@@ -17,6 +18,7 @@
 mod boxes_csv;
 mod g2o;
 mod kitti;
+mod kitti_poses;
 mod mot;
 #[cfg(test)]
 mod tests;
@@ -28,8 +30,9 @@ pub use boxes_csv::{
 };
 pub use g2o::{read_g2o, write_g2o, G2oEdge, G2oGraph, G2oVertex};
 pub use kitti::{read_kitti_bin, write_kitti_bin};
+pub use kitti_poses::{read_kitti_poses, write_kitti_poses};
 pub use mot::{read_mot_tracks, write_mot_tracks, TrackRow};
-pub use tum::{read_tum, write_tum};
+pub use tum::{read_tum, write_tum, write_tum_se3};
 
 use thiserror::Error;
 

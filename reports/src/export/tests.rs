@@ -4,7 +4,7 @@
 use super::*;
 use crate::metrics::tracking::TrackObject;
 use crate::metrics::trajectory::StampedPose;
-use slammot_algos::{LidarPoint, OrientedBox, PointCloud, Pose2};
+use slammot_algos::{LidarPoint, OrientedBox, PointCloud, Pose2, Se3};
 
 fn ok<T>(r: Result<T, ExportError>) -> T {
     r.unwrap_or_else(|e| panic!("export error: {e}"))
@@ -164,4 +164,48 @@ fn g2o_round_trip_with_symmetric_information() {
         read_g2o("EDGE_SE2 0 1 1 2\n".as_bytes()),
         Err(ExportError::Parse { line: 1, .. })
     ));
+}
+
+#[test]
+fn kitti_poses_round_trip_within_written_precision() {
+    use nalgebra::{UnitQuaternion, Vector3};
+    let poses = vec![
+        Se3::IDENTITY,
+        Se3::new(
+            UnitQuaternion::from_euler_angles(0.01, -0.02, 1.2),
+            Vector3::new(12.5, -3.25, 0.4),
+        ),
+    ];
+    let mut buf = Vec::new();
+    ok(write_kitti_poses(&mut buf, &poses));
+    let text = String::from_utf8_lossy(&buf).to_string();
+    assert_eq!(text.lines().count(), 2);
+    assert!(text.starts_with("1.000000000 0.000000000 0.000000000 0.000000000 0.000000000"));
+    let back = ok(read_kitti_poses(text.as_bytes()));
+    assert_eq!(back.len(), 2);
+    for (a, b) in poses.iter().zip(&back) {
+        assert!((a.translation_m - b.translation_m).norm() < 1e-8);
+        assert!(a.rotation.angle_to(&b.rotation) < 1e-8);
+    }
+    assert!(matches!(
+        read_kitti_poses("1 2 3\n".as_bytes()),
+        Err(ExportError::Parse { line: 1, .. })
+    ));
+}
+
+#[test]
+fn tum_se3_writes_translation_and_quaternion() {
+    use nalgebra::{UnitQuaternion, Vector3};
+    let q = UnitQuaternion::from_euler_angles(0.0, 0.0, 0.5);
+    let pose = Se3::new(q, Vector3::new(1.0, 2.0, 1.9));
+    let mut buf = Vec::new();
+    ok(write_tum_se3(&mut buf, &[(1_500_000_000, pose)]));
+    let text = String::from_utf8_lossy(&buf).to_string();
+    let (qz, qw) = 0.25f64.sin_cos();
+    assert_eq!(
+        text.trim(),
+        format!("1.500000000 1.000000 2.000000 1.900000 0.000000000 0.000000000 {qz:.9} {qw:.9}")
+    );
+    let back = ok(read_tum(text.as_bytes()));
+    assert!((back[0].pose.yaw_rad - 0.5).abs() < 1e-8);
 }

@@ -1,11 +1,12 @@
-//! TUM trajectory files: `t x y z qx qy qz qw` per line, `t` in seconds. A planar pose is
-//! written with `z = 0` and the yaw-only quaternion `(0, 0, sin(yaw/2), cos(yaw/2))`. The
-//! reader normalises the quaternion and takes its yaw (`atan2(2(qw qz + qx qy), 1 - 2(qy^2 + qz^2))`)
-//! and ignores `z`; lines starting with `#` and blank lines are skipped.
+//! TUM trajectory files: `t x y z qx qy qz qw` per line, `t` in seconds. A full 3D pose
+//! ([`write_tum_se3`]) is written as it is; a planar pose ([`write_tum`]) with `z = 0` and the
+//! yaw-only quaternion `(0, 0, sin(yaw/2), cos(yaw/2))`. The reader normalises the quaternion
+//! and takes its yaw (`atan2(2(qw qz + qx qy), 1 - 2(qy^2 + qz^2))`) and ignores `z`; lines
+//! starting with `#` and blank lines are skipped.
 
 use super::{format_seconds, parse_field, parse_seconds, ExportError};
 use crate::metrics::trajectory::StampedPose;
-use slammot_algos::Pose2;
+use slammot_algos::{Pose2, Se3};
 use std::io::{BufRead, Write};
 
 /// Writes one line per pose.
@@ -23,6 +24,27 @@ pub fn write_tum<W: Write>(mut w: W, poses: &[StampedPose]) -> Result<(), Export
             0.0,
             qz,
             qw
+        )?;
+    }
+    Ok(())
+}
+
+/// Writes one line per full 3D pose `(t_ns, pose)` (translation and quaternion as they are).
+pub fn write_tum_se3<W: Write>(mut w: W, poses: &[(u64, Se3)]) -> Result<(), ExportError> {
+    for (t_ns, p) in poses {
+        let t = p.translation_m;
+        let q = p.rotation.coords;
+        writeln!(
+            w,
+            "{} {:.6} {:.6} {:.6} {:.9} {:.9} {:.9} {:.9}",
+            format_seconds(*t_ns),
+            t.x,
+            t.y,
+            t.z,
+            q.x,
+            q.y,
+            q.z,
+            q.w
         )?;
     }
     Ok(())
