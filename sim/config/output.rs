@@ -41,7 +41,8 @@ pub struct OutputConfig {
     /// Plots drawn after a sweep from its results.csv.
     pub plots: Vec<PlotSpec>,
     /// Write every delivered sweep as `kitti/<cav>/<n>.bin` (float32 x, y, z, intensity) in the
-    /// run's output folder.
+    /// run's output folder, with `kitti/<cav>/times.txt` and `kitti/<cav>/gt_poses.txt` (stamps
+    /// and true sensor poses of the scans).
     pub kitti_scans: bool,
     /// Draw the plots of every run into its `plots/` folder (fused neighbours and bytes over
     /// time, a BEV snapshot).

@@ -4,7 +4,7 @@
 //!
 //! ```text
 //!  run --sweep(t, cav, frames, cloud)-->  +--> RecordingSink (foxglove MCAP)
-//!      --vehicles(t, world)----------->   +--> KittiScans (kitti/<cav>/<n>.bin)
+//!      --vehicles(t, world)----------->   +--> KittiScans (kitti/<cav>/<n>.bin, times, GT)
 //!      --frame(ego frame, evaluated)-->   +--> BevSnapshot (plots/bev_snapshot)
 //!      --finish()------------------->
 //! ```
@@ -14,7 +14,8 @@ use crate::kernel::SimTime;
 use crate::record::Recorder;
 use crate::world::World;
 use slammot_algos::{OrientedBox, PointCloud, Pose2, Pose3};
-use slammot_reports::export::write_kitti_bin;
+use slammot_algos::Se3;
+use slammot_reports::export::{write_kitti_bin, write_kitti_poses};
 use slammot_reports::plot::{plot_bev_snapshot, BevScene, BevVehicle};
 use std::path::{Path, PathBuf};
 
@@ -109,16 +110,19 @@ impl Sink for RecordingSink {
     }
 }
 
-/// Every sweep as `kitti/<cav>/<frame>.bin` (`[output] kitti_scans = true`).
+/// Every sweep as `kitti/<cav>/<frame>.bin` (`[output] kitti_scans = true`), and at the end of
+/// the run, per CAV, `kitti/<cav>/times.txt` (each scan's stamp, the sweep start, in seconds) and
+/// `kitti/<cav>/gt_poses.txt` (the true sensor pose at each stamp in the world frame, KITTI
+/// 3x4 rows): the layout of a KITTI odometry sequence, for `slammot odometry`, KISS-ICP, evo.
 pub struct KittiScans {
     root: PathBuf,
-    /// Scans written so far, per CAV.
-    written: Vec<u32>,
+    /// Per CAV: its name and `(stamp, true sensor pose)` of every scan written so far.
+    scans: Vec<(String, Vec<(u64, Se3)>)>,
 }
 
 impl KittiScans {
     pub fn new(root: PathBuf) -> Self {
-        Self { root, written: Vec::new() }
+        Self { root, scans: Vec::new() }
     }
 }
 
@@ -126,11 +130,13 @@ impl Sink for KittiScans {
     fn sweep(&mut self, e: &SweepEvent<'_>) -> Result<(), RunError> {
         let dir = self.root.join(e.name);
         std::fs::create_dir_all(&dir).map_err(|err| RunError::Io { path: dir.clone(), err })?;
-        if self.written.len() <= e.cav {
-            self.written.resize(e.cav + 1, 0);
+        if self.scans.len() <= e.cav {
+            self.scans.resize(e.cav + 1, (String::new(), Vec::new()));
         }
-        let n = self.written[e.cav];
-        self.written[e.cav] += 1;
+        let (name, scans) = &mut self.scans[e.cav];
+        let n = scans.len();
+        *name = e.name.to_string();
+        scans.push((e.t.0, Se3::from_pose3(&e.base) * Se3::from_pose3(&e.mount)));
         let path = dir.join(format!("{n:06}.bin"));
         let mut buf = Vec::new();
         write_kitti_bin(&mut buf, e.cloud).map_err(|err| RunError::Io {
@@ -138,6 +144,24 @@ impl Sink for KittiScans {
             err: std::io::Error::other(err.to_string()),
         })?;
         super::files::write_file_at(&path, &buf)
+    }
+
+    fn finish(self: Box<Self>) -> Result<(), RunError> {
+        for (name, scans) in self.scans.iter().filter(|(_, s)| !s.is_empty()) {
+            let dir = self.root.join(name);
+            let times: String =
+                scans.iter().map(|(t, _)| format!("{:.9}\n", *t as f64 * 1e-9)).collect();
+            super::files::write_file_at(&dir.join("times.txt"), times.as_bytes())?;
+            let poses: Vec<Se3> = scans.iter().map(|(_, p)| *p).collect();
+            let path = dir.join("gt_poses.txt");
+            let mut buf = Vec::new();
+            write_kitti_poses(&mut buf, &poses).map_err(|err| RunError::Io {
+                path: path.clone(),
+                err: std::io::Error::other(err.to_string()),
+            })?;
+            super::files::write_file_at(&path, &buf)?;
+        }
+        Ok(())
     }
 }
 
