@@ -36,6 +36,8 @@ pub enum Command {
     },
     /// Redraw a plot from a results.csv.
     Plot(PlotArgs),
+    /// Run one LiDAR odometry stage over a folder of KITTI .bin scans; write its poses.
+    Odometry(OdometryArgs),
 }
 
 #[derive(Debug, Args)]
@@ -103,4 +105,30 @@ pub struct PlotArgs {
     /// Output path without extension (default: next to the CSV, named after the columns).
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+/// `slammot odometry DIR`. KITTI `.bin` scans (float32 x, y, z, intensity, little endian) carry
+/// no per-point time: every point is taken at its scan's stamp (`time_offset_s = 0`), so
+/// deskewing is without effect, and motion distortion stays in the scans.
+#[derive(Debug, Args)]
+#[command(after_help = "Scans are read in file-name order; scan i has the stamp i * period. \
+KITTI .bin files have no per-point time, so deskewing is without effect (every time_offset_s \
+is 0). Writes OUT/poses.txt: one pose per scan, the sensor pose in the frame of the first \
+scan, 3x4 row-major (the layout KISS-ICP and evo_ape kitti read). Prints frames per second of \
+processing alone (file reading excluded), keyframes and degenerate sweeps.")]
+pub struct OdometryArgs {
+    /// Folder of `.bin` scans (e.g. `kitti/<cav>` of a run with `[output] kitti_scans = true`).
+    pub dir: PathBuf,
+    /// Odometry stage of the registry.
+    #[arg(long, default_value = "icp", value_parser = clap::builder::PossibleValuesParser::new(super::odometry_cmd::method_names()))]
+    pub method: String,
+    /// Time between scans [s].
+    #[arg(long, default_value_t = 0.1)]
+    pub period_s: f64,
+    /// Folder for `poses.txt`.
+    #[arg(long, default_value = ".")]
+    pub out: PathBuf,
+    /// Also write the poses as TUM (`t x y z qx qy qz qw`, t = index * period).
+    #[arg(long)]
+    pub tum: Option<PathBuf>,
 }

@@ -3,6 +3,7 @@
 
 mod args;
 mod channel_cmd;
+mod odometry_cmd;
 pub mod progress;
 mod run_cmd;
 mod sweep_cmd;
@@ -38,6 +39,7 @@ pub fn main_with(cli: Cli) -> ExitCode {
         Command::Sweep(a) => sweep_cmd::sweep(a),
         Command::Merge { dirs, out } => sweep_cmd::merge(&dirs, &out),
         Command::Plot(a) => sweep_cmd::plot(a),
+        Command::Odometry(a) => odometry_cmd::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
