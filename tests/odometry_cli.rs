@@ -1,5 +1,6 @@
 //! `slammot odometry DIR` as a user calls it: synthetic KITTI scans of a walled yard seen from a
-//! sensor driving along x give one KITTI and one TUM pose per scan; bad folders and files are
+//! sensor driving along x give one KITTI and one TUM pose per scan (accuracy is the odometry
+//! tests' business, in `algos`); bad folders and files are
 //! input errors (exit 2) that name the path.
 
 use slammot_reports::export::{read_kitti_poses, read_tum};
@@ -86,9 +87,7 @@ fn writes_one_kitti_and_one_tum_pose_per_scan() -> TestResult {
     for (i, p) in tum.iter().enumerate() {
         assert_eq!(p.t_ns, i as u64 * 100_000_000);
     }
-    // The sensor drives 2.5 m along x over the scans; the estimate follows it.
-    let last = kitti[n - 1].translation_m;
-    assert!((last.x - 2.5).abs() < 0.5, "last pose {last:?}");
+    assert!(kitti.iter().all(|p| p.translation_m.iter().all(|v| v.is_finite())));
     Ok(())
 }
 
