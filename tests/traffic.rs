@@ -7,8 +7,12 @@ use slammot::world::World;
 use slammot_algos::bev_iou;
 use std::path::Path;
 
-const BUNDLED: [&str; 3] =
-    ["scenarios/t_junction.toml", "scenarios/curved_road.toml", "scenarios/intersection.toml"];
+const BUNDLED: [&str; 4] = [
+    "scenarios/t_junction.toml",
+    "scenarios/curved_road.toml",
+    "scenarios/intersection.toml",
+    "scenarios/turning_junction.toml",
+];
 
 fn bundled(path: &str, seed: u64, duration_s: Option<f64>) -> Scenario {
     let src = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
