@@ -1,11 +1,16 @@
 //! `slammot odometry DIR` as a user calls it: synthetic KITTI scans of a walled yard seen from a
 //! sensor driving along x give one KITTI and one TUM pose per scan (accuracy is the odometry
-//! tests' business, in `algos`); bad folders and files are
+//! tests' business, in `algos`), and so do the scans of a short run of a bundled scene with
+//! `[output] kitti_scans = true`, whose stamps and true poses come beside them; bad folders and files are
 //! input errors (exit 2) that name the path.
 
+use slammot::run::{run, RunOptions};
 use slammot_reports::export::{read_kitti_poses, read_tum};
 use std::path::Path;
 use std::process::{Command, Output};
+
+mod common;
+use common::{bundled, shortened};
 
 type TestResult = Result<(), Box<dyn std::error::Error>>;
 
@@ -113,5 +118,32 @@ fn bad_folders_and_files_are_input_errors_naming_the_path() -> TestResult {
     }
     let o = slammot(&["odometry", path_str(&bad)?, "--method", "no-such-method"])?;
     assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    Ok(())
+}
+
+#[test]
+fn runs_on_the_scans_of_a_short_bundled_run() -> TestResult {
+    let scn = shortened(
+        &bundled("intersection.toml"),
+        0.5,
+        &[("output.kitti_scans", toml::Value::Boolean(true)), ("output.run_plots", false.into())],
+    )?;
+    let dir = tempfile::tempdir()?;
+    let opts = RunOptions { out_dir: Some(dir.path().join("run")), ..RunOptions::default() };
+    run(&scn, &opts)?;
+    let cav = &scn.perception.egos[0];
+    let scans = dir.path().join("run/kitti").join(cav);
+    let bins = std::fs::read_dir(&scans)?
+        .filter(|e| e.as_ref().is_ok_and(|e| e.path().extension().is_some_and(|x| x == "bin")))
+        .count();
+    assert!(bins >= 4, "{}: {bins} scans", scans.display());
+    let truth = read_kitti_poses(std::fs::read_to_string(scans.join("gt_poses.txt"))?.as_bytes())?;
+    let times = std::fs::read_to_string(scans.join("times.txt"))?;
+    assert_eq!((truth.len(), times.lines().count()), (bins, bins));
+    let out = dir.path().join("odometry");
+    let o = slammot(&["odometry", path_str(&scans)?, "--out", path_str(&out)?])?;
+    assert!(o.status.success(), "{:?}\n{}", o.status, text(&o.stderr));
+    let poses = read_kitti_poses(std::fs::read_to_string(out.join("poses.txt"))?.as_bytes())?;
+    assert_eq!(poses.len(), bins);
     Ok(())
 }
