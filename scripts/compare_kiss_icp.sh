@@ -20,8 +20,10 @@
 #      max_range 100 m, min_range 0 m (its defaults otherwise), one registration thread; its
 #      frames per second are those of its own log (`Average Frequency`, whole Hz, time of
 #      register_frame alone);
-#   3. `slammot odometry --method M` for every method of the registry (read from its --help),
-#      same core, same scans, period 0.1 s; its frames per second exclude file reading too;
+#   3. `slammot odometry --method M --scenario <the run's config.toml>` for every method of the
+#      registry (read from its --help), built for the scene's LiDAR as in a run (so `icp` drops
+#      the ground returns itself), same core, same scans, period 0.1 s; its frames per second
+#      exclude file reading too;
 #   (2. and 3. run twice: on the scans as written, `raw`, and on the scans without the returns
 #   of the flat ground, `no-ground`: points less than 0.2 m above it dropped, for both alike)
 #   4. ATE of the translation, in numpy (below): the true poses are expressed in the frame of
@@ -112,7 +114,7 @@ EOF
         for m in $methods; do
             echo "== $scene ($variant): slammot $m on $cav" >&2
             taskset -c "$core" "$slammot" odometry "$vscans" --method "$m" --out "$vdir/$m" \
-                --tum "$vdir/$m/poses_tum.txt" > "$vdir.$m.log"
+                --scenario "$dir/run/config.toml" --tum "$vdir/$m/poses_tum.txt" > "$vdir.$m.log"
             fps=$(sed -n 's/.* \([0-9.]*\) frames\/s.*/\1/p' "$vdir.$m.log")
             printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$scene" "$cav" "$variant" "$m" "$frames" \
                 "$fps" "$vdir/$m/poses.txt" >> "$rows"

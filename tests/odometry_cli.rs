@@ -145,5 +145,27 @@ fn runs_on_the_scans_of_a_short_bundled_run() -> TestResult {
     assert!(o.status.success(), "{:?}\n{}", o.status, text(&o.stderr));
     let poses = read_kitti_poses(std::fs::read_to_string(out.join("poses.txt"))?.as_bytes())?;
     assert_eq!(poses.len(), bins);
+    // Built for the scenario's LiDAR, as in a run, every stage of the registry gives a pose per
+    // scan; a scenario that does not load is an input error naming it.
+    let scenario = bundled("intersection.toml");
+    for method in ["icp", "feature"] {
+        let out = dir.path().join(method);
+        let o = slammot(&[
+            "odometry",
+            path_str(&scans)?,
+            "--method",
+            method,
+            "--scenario",
+            path_str(&scenario)?,
+            "--out",
+            path_str(&out)?,
+        ])?;
+        assert!(o.status.success(), "{method}: {:?}\n{}", o.status, text(&o.stderr));
+        let poses = read_kitti_poses(std::fs::read_to_string(out.join("poses.txt"))?.as_bytes())?;
+        assert_eq!(poses.len(), bins, "{method}");
+    }
+    let o = slammot(&["odometry", path_str(&scans)?, "--scenario", "no/such.toml"])?;
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    assert!(text(&o.stderr).contains("no/such.toml"), "{}", text(&o.stderr));
     Ok(())
 }

@@ -131,4 +131,8 @@ pub struct OdometryArgs {
     /// Also write the poses as TUM (`t x y z qx qy qz qw`, t = index * period).
     #[arg(long)]
     pub tum: Option<PathBuf>,
+    /// Build the stage for this scenario's LiDAR (channels, field of view, firings per sweep,
+    /// range, mount height), as a run's CAVs have it; without it the stage has its defaults.
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
 }

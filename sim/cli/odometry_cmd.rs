@@ -3,7 +3,7 @@
 //!
 //! ```text
 //!  DIR/*.bin (sorted by name) --read all--> clouds (stamp = index * period, time offsets 0)
-//!        --OdometryKind::build()--> process each, timed (Instant) --> poses.txt (KITTI 3x4)
+//!        --OdometryKind::build[_for]()--> process each, timed (Instant) --> poses.txt (KITTI 3x4)
 //!                                                                 --> --tum FILE (optional)
 //!                                                                 --> frames/s, keyframes,
 //!                                                                     degenerate sweeps
@@ -64,6 +64,11 @@ fn write_output(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     std::fs::write(path, bytes).map_err(|e| CliError::failed(format!("{}: {e}", path.display())))
 }
 
+/// The scenario whose LiDAR the stage is built for.
+fn scenario_of(path: &Path) -> Result<slammot::scenario::Scenario, CliError> {
+    slammot::scenario::load_scenario(path).map_err(|e| CliError::input(e.to_string()))
+}
+
 pub fn run(a: OdometryArgs) -> Result<(), CliError> {
     if !(a.period_s.is_finite() && a.period_s > 0.0) {
         return Err(CliError::input(format!("--period-s: must be > 0 s, got {}", a.period_s)));
@@ -79,7 +84,16 @@ pub fn run(a: OdometryArgs) -> Result<(), CliError> {
     let files = bin_files(&a.dir)?;
     let clouds = read_scans(&files, period_ns)?;
 
-    let mut stage = kind.build();
+    let mut stage = match &a.scenario {
+        Some(path) => {
+            let scn = scenario_of(path)?;
+            let layout = slammot::local::lidar_layout(&scn).map_err(|e| {
+                CliError::input(format!("{}: [sensors.lidar]: {e}", path.display()))
+            })?;
+            kind.build_for(&layout)
+        }
+        None => kind.build(),
+    };
     let (mut poses, mut keyframes, mut degenerate) = (Vec::with_capacity(clouds.len()), 0, 0);
     let mut busy = Duration::ZERO;
     for cloud in &clouds {

@@ -86,4 +86,3 @@ pub fn read_tum<R: BufRead>(r: R) -> Result<Vec<StampedPose>, ExportError> {
     }
     Ok(out)
 }
-
