@@ -8,8 +8,10 @@
 //! 3. crop to `[min_range_m, max_range_m]`; downsample twice: the frame at `0.5 voxel_m` (what
 //!    enters the map), the source at `1.5 voxel_m` (what is registered);
 //! 4. point-to-point ICP of the source against the voxel-hash local map from the prediction,
-//!    Gauss-Newton on SE(3), Geman-McClure kernel of scale `sigma` (KISS-ICP's code, v1.3: its
-//!    pipeline passes `kernel = sigma`; the paper writes `sigma / 3`), matches within
+//!    Gauss-Newton on SE(3), Geman-McClure weight `(k^2 / (k^2 + e^2))^2` with `k = sigma / 3`
+//!    (the paper's kernel scale; KISS-ICP's code, v1.3, weighs `k^2 / (k + e^2)^2` with
+//!    `k = sigma`: swapped in, the ego's ATE RMSE on the bundled intersection with the wheel
+//!    prior went from 0.33 m to 0.43 m, so the paper's form stays), matches within
 //!    `3 sigma`, `sigma` the adaptive threshold;
 //! 5. the frame enters the map at the new pose; voxels beyond `max_range_m` of it are dropped.
 //!
@@ -193,12 +195,13 @@ impl Odometry for IcpOdometry {
             let sigma_m = self.threshold.sigma_m();
             let settings = IcpSettings {
                 max_distance_m: 3.0 * sigma_m,
-                kernel_m: sigma_m,
+                kernel_m: sigma_m / 3.0,
                 max_iterations: self.params.max_iterations,
                 convergence: self.params.convergence,
             };
             let mut sol = register(&source, &self.map, &prediction, &settings, None);
-            let deg = analyse(&source, &self.map, &sol.pose, 3.0 * sigma_m, sigma_m, &deg_params);
+            let deg =
+                analyse(&source, &self.map, &sol.pose, 3.0 * sigma_m, sigma_m / 3.0, &deg_params);
             if deg.degenerate_dims > 0 {
                 let again =
                     register(&source, &self.map, &prediction, &settings, Some(&deg.projection));

@@ -5,9 +5,7 @@
 //!
 //! A source point `p` (sensor frame) at pose `T` is `q = T p`; its correspondence is the
 //! nearest map point `m` when `|q - m| < max_distance_m`; the residual is `e = q - m` with the
-//! Geman-McClure weight in the form of KISS-ICP's code (v1.3, `Registration.cpp`),
-//! `w = k^2 / (k + |e|^2)^2` with the kernel scale `k` in metres and `|e|^2` in square metres
-//! as it is written there ([`gm_weight`]). With right
+//! Geman-McClure weight `w = (k^2 / (k^2 + |e|^2))^2` (kernel scale `k`). With right
 //! perturbations `T * Exp(dx)`, the lie module's Jacobian of `T p` is `J = R [I, -[p]x]`
 //! ([`Se3::transform_point_jacobians`]); since `R^T R = I`, the normal equations
 //! `sum w J^T J dx = -sum w J^T e` are built in the body frame: `J_b = [I, -[p]x]` and
@@ -55,12 +53,6 @@ pub(crate) struct Solution {
     pub correspondences: usize,
 }
 
-/// The robust weight of a residual of squared norm `e2` [m^2] at kernel scale `k` [m], as
-/// KISS-ICP's code computes it: `k^2 / (k + e2)^2`.
-pub(crate) fn gm_weight(k: f64, e2: f64) -> f64 {
-    k * k / ((k + e2) * (k + e2))
-}
-
 /// `J_b = [I, -[p]x]`, the body-frame Jacobian of `T p` (see the module doc).
 pub(crate) fn body_jacobian(p: &Vector3<f64>) -> Matrix3x6<f64> {
     let mut j = Matrix3x6::zeros();
@@ -76,13 +68,13 @@ pub(crate) fn normal_equations(
     pose: &Se3,
     s: &IcpSettings,
 ) -> (Matrix6<f64>, Tangent<6>, usize) {
-    let max2 = s.max_distance_m * s.max_distance_m;
+    let (max2, k2) = (s.max_distance_m * s.max_distance_m, s.kernel_m * s.kernel_m);
     let r_t = pose.rotation.inverse();
     let (mut h, mut g, mut n) = (Matrix6::zeros(), Tangent::<6>::zeros(), 0);
     for p in source {
         let q = pose.transform_point(p);
         let Some((m, d2)) = map.nearest(&q).filter(|(_, d2)| *d2 < max2) else { continue };
-        let w = gm_weight(s.kernel_m, d2);
+        let w = (k2 / (k2 + d2)).powi(2);
         let j = body_jacobian(p);
         let jt = j.transpose();
         h += jt * j * w;
@@ -210,7 +202,7 @@ pub fn analyse(
     kernel_m: f64,
     p: &DegeneracyParams,
 ) -> Degeneracy {
-    let max2 = max_distance_m * max_distance_m;
+    let (max2, k2) = (max_distance_m * max_distance_m, kernel_m * kernel_m);
     let r_t = pose.rotation.inverse();
     let (mut h, mut sum_w, mut sum_we2, mut sum_r2) = (Matrix6::zeros(), 0.0, 0.0, 0.0);
     let mut planar = 0usize;
@@ -220,7 +212,7 @@ pub fn analyse(
         let Some((m, d2)) = map.nearest(&q).filter(|(_, d2)| *d2 < max2) else { continue };
         map.within(&m, p.normal_radius_m, &mut nb);
         let Some(n) = plane_normal(&nb, p) else { continue };
-        let w = gm_weight(kernel_m, d2);
+        let w = (k2 / (k2 + d2)).powi(2);
         let n_b = r_t * n;
         // (n^T J)^T = J_b^T n_b = [n_b; p x n_b].
         let row = body_jacobian(s).transpose() * n_b;

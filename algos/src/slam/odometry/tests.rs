@@ -152,8 +152,7 @@ fn normal_equations_match_the_lie_jacobians() {
         let q = pose.transform_point(p);
         let Some((m, d2)) = map.nearest(&q).filter(|(_, d2)| *d2 < 1.5 * 1.5) else { continue };
         let (j, _) = pose.transform_point_jacobians(p);
-        // KISS-ICP's weight, k^2 / (k + e^2)^2, at the settings' kernel k = 0.5.
-        let w = 0.25 / ((0.5 + d2) * (0.5 + d2));
+        let w = (0.25 / (0.25 + d2)).powi(2);
         h2 += j.transpose() * j * w;
         g2 += j.transpose() * (q - m) * w;
         n2 += 1;
