@@ -5,7 +5,7 @@ use super::problems::Checks;
 use super::raw::*;
 use super::raw_sensors::RawSensors;
 use super::types::*;
-use crate::sensors::{GnssParams, LidarParams, SensorParams, WheelOdometryParams};
+use crate::sensors::{DriftParams, GnssParams, LidarParams, SensorParams, WheelOdometryParams};
 
 /// End of one lane and start of the next must be this close to connect [m], [deg].
 pub const CONNECT_TOL_M: f64 = 0.5;
@@ -264,6 +264,7 @@ fn sensors(c: &mut Checks, s: &RawSensors) -> SensorParams {
     c.non_negative("sensors.odometry.speed_noise_frac", o.speed_noise_frac);
     c.non_negative("sensors.odometry.yaw_rate_noise_rps", o.yaw_rate_noise_rps);
     c.non_negative("sensors.odometry.yaw_rate_bias_sigma_rps", o.yaw_rate_bias_sigma_rps);
+    let drift = drift(c, &s.drift);
     SensorParams {
         lidar: LidarParams {
             channels: l.channels.clamp(0, i64::from(u32::MAX)) as u32,
@@ -289,6 +290,35 @@ fn sensors(c: &mut Checks, s: &RawSensors) -> SensorParams {
             yaw_rate_noise_rps: o.yaw_rate_noise_rps,
             yaw_rate_bias_sigma_rps: o.yaw_rate_bias_sigma_rps,
         },
+        drift,
+    }
+}
+
+/// `[sensors.drift]`: every range is checked even when `enabled = false`, so that switching
+/// it on never reveals a bad value.
+fn drift(c: &mut Checks, d: &super::raw_sensors::RawDrift) -> DriftParams {
+    let k = |name: &str| format!("sensors.drift.{name}");
+    c.closed(&k("wheelbase_m"), d.wheelbase_m, 0.5, 10.0);
+    c.closed(&k("track_width_m"), d.track_width_m, 0.5, 5.0);
+    c.closed(&k("pitch_gradient_deg_per_g"), d.pitch_gradient_deg_per_g, 0.0, 20.0);
+    c.closed(&k("roll_gradient_deg_per_g"), d.roll_gradient_deg_per_g, 0.0, 20.0);
+    c.closed(&k("beam_divergence_mrad"), d.beam_divergence_mrad, 0.0, 50.0);
+    c.closed(&k("mount_translation_sigma_m"), d.mount_translation_sigma_m, 0.0, 0.5);
+    c.closed(&k("mount_rotation_sigma_deg"), d.mount_rotation_sigma_deg, 0.0, 5.0);
+    c.closed(&k("column_time_jitter_s"), d.column_time_jitter_s, 0.0, 0.01);
+    c.closed(&k("sweep_stamp_sigma_s"), d.sweep_stamp_sigma_s, 0.0, 0.1);
+    DriftParams {
+        enabled: d.enabled,
+        road_class: d.road_class,
+        wheelbase_m: d.wheelbase_m,
+        track_width_m: d.track_width_m,
+        pitch_gradient_deg_per_g: d.pitch_gradient_deg_per_g,
+        roll_gradient_deg_per_g: d.roll_gradient_deg_per_g,
+        beam_divergence_mrad: d.beam_divergence_mrad,
+        mount_translation_sigma_m: d.mount_translation_sigma_m,
+        mount_rotation_sigma_deg: d.mount_rotation_sigma_deg,
+        column_time_jitter_s: d.column_time_jitter_s,
+        sweep_stamp_sigma_s: d.sweep_stamp_sigma_s,
     }
 }
 

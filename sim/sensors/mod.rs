@@ -12,6 +12,7 @@
 //!
 //! Every random draw comes from a generator the caller passes in (a seeded ChaCha stream).
 
+pub mod drift;
 pub mod error;
 pub mod gnss;
 pub mod lidar;
@@ -20,10 +21,13 @@ pub mod static_index;
 pub mod stats;
 pub mod wheel_odometry;
 
+pub use drift::{BodyAttitude, BodyKinematics, MountError, SensorFrame, VehicleDrift};
 pub use error::SensorError;
 pub use gnss::{Gnss, GnssFix};
 pub use lidar::{sweep, Lidar, LidarSweep, SweepContext};
-pub use params::{GnssParams, LidarParams, SensorParams, WheelOdometryParams};
+pub use params::{
+    DriftParams, GnssParams, LidarParams, RoadClass, SensorParams, WheelOdometryParams,
+};
 pub use static_index::{vehicles_on_segment, StaticIndex};
 pub use stats::{write_stats_csv, SensorStatsRow, SweepStats};
 pub use wheel_odometry::{KinematicTruth, WheelOdometry, WheelOdometrySample};

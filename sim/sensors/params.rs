@@ -92,4 +92,84 @@ pub struct SensorParams {
     pub lidar: LidarParams,
     pub gnss: GnssParams,
     pub odometry: WheelOdometryParams,
+    pub drift: DriftParams,
+}
+
+/// Road roughness class of ISO 8608 (displacement PSD at `n0 = 0.1` cycles/m, waviness 2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum RoadClass {
+    /// A perfectly flat road: no road-induced pitch, roll or heave.
+    #[serde(rename = "off")]
+    Off,
+    /// Class A (very good): geometric mean `Gd(n0) = 16e-6 m^3`.
+    A,
+    /// Class B (good): geometric mean `Gd(n0) = 64e-6 m^3`.
+    B,
+}
+
+impl RoadClass {
+    /// Displacement PSD `Gd(n0)` at `n0 = 0.1` cycles/m [m^3] (the class's geometric mean).
+    pub fn gd_n0_m3(self) -> f64 {
+        match self {
+            RoadClass::Off => 0.0,
+            RoadClass::A => 16e-6,
+            RoadClass::B => 64e-6,
+        }
+    }
+}
+
+/// Sources of LiDAR-odometry drift the ideal sensor lacks (see `crate::sensors::drift` and
+/// `docs/sensors.md`): body pitch and roll (road roughness, acceleration, cornering), beam
+/// divergence with mixed pixels at depth edges, a per-run mounting error, timestamp errors.
+/// Defaults are on, at the figures cited in the docs; `enabled = false` turns all off (the
+/// sweep is then bit-identical to the ideal sensor's).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DriftParams {
+    /// Master switch: `false` turns every source below off.
+    pub enabled: bool,
+    /// ISO 8608 road class of every road, or `Off` for a flat road.
+    pub road_class: RoadClass,
+    /// Axle distance of the carrying vehicle [m] (pitch = axle height difference / wheelbase).
+    pub wheelbase_m: f64,
+    /// Distance between the left and right wheel tracks [m].
+    pub track_width_m: f64,
+    /// Body pitch per longitudinal acceleration [deg/g] (nose up when accelerating).
+    pub pitch_gradient_deg_per_g: f64,
+    /// Body roll per lateral acceleration [deg/g] (outwards in a turn).
+    pub roll_gradient_deg_per_g: f64,
+    /// Full-angle beam divergence [mrad]; 0 turns mixed pixels off.
+    pub beam_divergence_mrad: f64,
+    /// Standard deviation of the per-run LiDAR mount translation error, per axis [m].
+    pub mount_translation_sigma_m: f64,
+    /// Standard deviation of the per-run LiDAR mount rotation error, per axis [deg].
+    pub mount_rotation_sigma_deg: f64,
+    /// Standard deviation of each column's timestamp error [s].
+    pub column_time_jitter_s: f64,
+    /// Standard deviation of the per-sweep timestamp offset shared by all its points [s].
+    pub sweep_stamp_sigma_s: f64,
+}
+
+impl Default for DriftParams {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            road_class: RoadClass::A,
+            wheelbase_m: 2.8,
+            track_width_m: 1.6,
+            pitch_gradient_deg_per_g: 1.5,
+            roll_gradient_deg_per_g: 5.0,
+            beam_divergence_mrad: 3.0,
+            mount_translation_sigma_m: 0.01,
+            mount_rotation_sigma_deg: 0.1,
+            column_time_jitter_s: 1e-6,
+            sweep_stamp_sigma_s: 5e-5,
+        }
+    }
+}
+
+impl DriftParams {
+    /// Every source off (the ideal sensor).
+    pub fn off() -> Self {
+        Self { enabled: false, ..Self::default() }
+    }
 }

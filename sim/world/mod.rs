@@ -57,6 +57,8 @@ pub struct VehicleState {
     pub speed_mps: f64,
     pub yaw_rate_rps: f64,
     pub accel_mps2: f64,
+    /// Route coordinate of the reference point [m] (distance driven along the route).
+    pub route_s_m: f64,
 }
 
 /// The world of one scenario.
@@ -168,6 +170,11 @@ impl World {
         self.lanes.iter().map(|l| l.polyline(step_m)).collect()
     }
 
+    /// Length of `vehicle`'s route [m] (0 for an unknown id).
+    pub fn route_length_m(&self, vehicle: usize) -> f64 {
+        self.routes.get(vehicle).map_or(0.0, |r| r.length_m)
+    }
+
     /// Whether `vehicle` reached the end of its route (and left) within the duration.
     pub fn route_completed(&self, vehicle: usize) -> bool {
         self.tracks.get(vehicle).is_some_and(|t| t.completed)
@@ -195,6 +202,7 @@ impl World {
             speed_mps: v,
             yaw_rate_rps: v * route.curvature_at(s, &self.lanes),
             accel_mps2: tr.accel_mps2[i],
+            route_s_m: s,
         })
     }
 
