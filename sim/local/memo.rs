@@ -3,7 +3,7 @@
 //! depend on which run asked first.
 
 use crate::kernel::{RngStreams, StreamRng};
-use crate::sensors::{LidarSweep, SweepStats};
+use crate::sensors::{DriftStreams, LidarSweep, SweepStats};
 use crate::world::scene::PointLabel;
 use slammot_algos::perception::FrontEnd;
 use slammot_algos::PointCloud;
@@ -35,9 +35,30 @@ impl SweepProduct {
     }
 }
 
-/// One CAV's sweeps: its LiDAR stream and, when retained, every sweep produced so far.
+/// The random streams of one CAV's LiDAR: "lidar" (dropout, range noise) and the drift
+/// effects' own streams ("lidar.mixed_pixel", "lidar.column_jitter", "lidar.sweep_stamp"),
+/// so that switching one effect off does not shift the draws of the others.
+pub struct SweepRngs {
+    pub lidar: StreamRng,
+    pub drift: DriftStreams<StreamRng>,
+}
+
+impl SweepRngs {
+    pub fn new(streams: &RngStreams, vehicle: u64) -> Self {
+        Self {
+            lidar: streams.stream(vehicle, "lidar"),
+            drift: DriftStreams {
+                mixed_pixel: streams.stream(vehicle, "lidar.mixed_pixel"),
+                column_jitter: streams.stream(vehicle, "lidar.column_jitter"),
+                sweep_stamp: streams.stream(vehicle, "lidar.sweep_stamp"),
+            },
+        }
+    }
+}
+
+/// One CAV's sweeps: its LiDAR streams and, when retained, every sweep produced so far.
 struct Producer {
-    rng: StreamRng,
+    rng: SweepRngs,
     sweeps: Vec<(u64, Arc<SweepProduct>)>,
     last_stamp_ns: Option<u64>,
 }
@@ -55,7 +76,7 @@ impl SweepMemo {
             .iter()
             .map(|&v| {
                 Mutex::new(Producer {
-                    rng: streams.stream(v as u64, "lidar"),
+                    rng: SweepRngs::new(streams, v as u64),
                     sweeps: Vec::new(),
                     last_stamp_ns: None,
                 })
@@ -71,7 +92,7 @@ impl SweepMemo {
         &self,
         cav: usize,
         stamp_ns: u64,
-        produce: impl FnOnce(&mut StreamRng) -> LidarSweep,
+        produce: impl FnOnce(&mut SweepRngs) -> LidarSweep,
     ) -> Option<Arc<SweepProduct>> {
         let mut p = self.producers.get(cav)?.lock().unwrap_or_else(|e| e.into_inner());
         if let Ok(i) = p.sweeps.binary_search_by_key(&stamp_ns, |(s, _)| *s) {
@@ -181,9 +202,9 @@ mod tests {
         let (shared, alone) =
             (SweepMemo::new(&streams, &[4, 9], true), SweepMemo::new(&streams, &[4, 9], false));
         let calls = Cell::new(0);
-        let produce = |rng: &mut StreamRng| {
+        let produce = |rng: &mut SweepRngs| {
             calls.set(calls.get() + 1);
-            sweep_from(rng)
+            sweep_from(&mut rng.lidar)
         };
         let len = |m: &SweepMemo, cav, t| m.get(cav, t, produce).map(|s| s.cloud.len());
         let first: Vec<_> = [10, 20, 30].iter().map(|&t| len(&shared, 0, t)).collect();

@@ -19,12 +19,14 @@ mod key;
 mod memo;
 
 pub use key::{local_key, local_key_of, LOCAL_KEY_HEX, NON_LOCAL_SECTIONS};
-pub use memo::{FrontEndMemo, SweepMemo, SweepProduct};
+pub use memo::{FrontEndMemo, SweepMemo, SweepProduct, SweepRngs};
 
 use crate::kernel::RngStreams;
+use crate::kernel::SimTime;
 use crate::scenario::Scenario;
-use crate::sensors::{SensorError, StaticIndex};
-use crate::world::{World, WorldError};
+use crate::sensors::drift::nominal_sensor_frame;
+use crate::sensors::{BodyKinematics, SensorError, SensorFrame, StaticIndex, VehicleDrift};
+use crate::world::{VehicleState, World, WorldError};
 use std::sync::Arc;
 
 /// The local products of one key, shared by the runs that have it.
@@ -35,6 +37,8 @@ pub struct LocalProducts {
     pub index: StaticIndex,
     pub sweeps: SweepMemo,
     pub front_ends: Arc<FrontEndMemo>,
+    /// Per CAV (CAV order): its road profiles and LiDAR mount error, `None` with drift off.
+    pub drift: Vec<Option<VehicleDrift>>,
 }
 
 /// Why local products could not be built.
@@ -54,7 +58,45 @@ impl LocalProducts {
         let index = StaticIndex::new(world.static_scene())?;
         let streams = RngStreams::new(seed);
         let sweeps = SweepMemo::new(&streams, &world.cav_ids(), retain);
-        Ok(Self { seed, world, index, sweeps, front_ends: Arc::new(FrontEndMemo::new(retain)) })
+        let drift = world
+            .cav_ids()
+            .into_iter()
+            .map(|v| {
+                let (mut road, mut mount) = (
+                    streams.stream(v as u64, "drift.road"),
+                    streams.stream(v as u64, "drift.mount"),
+                );
+                let s = &scn.sensors;
+                VehicleDrift::new(
+                    &s.drift,
+                    &s.lidar,
+                    world.route_length_m(v),
+                    &mut road,
+                    &mut mount,
+                )
+            })
+            .collect();
+        let front_ends = Arc::new(FrontEndMemo::new(retain));
+        Ok(Self { seed, world, index, sweeps, front_ends, drift })
+    }
+
+    /// The true LiDAR frame of CAV `cav` (CAV order) at `t`: the ground truth of its sensor
+    /// pose, body attitude and mount error included (the nominal frame with drift off);
+    /// `None` when the CAV is unknown or not in the world at `t`. `mount_height_m` is the
+    /// LiDAR's nominal mount height (`sensors.lidar.mount_height_m`).
+    pub fn true_sensor_frame(
+        &self,
+        cav: usize,
+        t: SimTime,
+        mount_height_m: f64,
+    ) -> Option<SensorFrame> {
+        let v = *self.world.cav_ids().get(cav)?;
+        let s = self.world.state(v, t)?;
+        let ground = self.index.ground_z_m();
+        Some(match self.drift.get(cav).and_then(Option::as_ref) {
+            Some(d) => d.sensor_frame(s.pose, ground, &body_kinematics(&s)),
+            None => nominal_sensor_frame(s.pose, ground, mount_height_m),
+        })
     }
 
     /// Drops the products of sweeps that start before `before_ns`.
@@ -66,5 +108,15 @@ impl LocalProducts {
     /// Bytes held by the memoized products (clouds and front ends).
     pub fn retained_bytes(&self) -> usize {
         self.sweeps.retained_bytes() + self.front_ends.retained_bytes()
+    }
+}
+
+/// What the body attitude reads of a vehicle state.
+pub fn body_kinematics(s: &VehicleState) -> BodyKinematics {
+    BodyKinematics {
+        route_s_m: s.route_s_m,
+        speed_mps: s.speed_mps,
+        yaw_rate_rps: s.yaw_rate_rps,
+        accel_mps2: s.accel_mps2,
     }
 }

@@ -251,7 +251,9 @@ impl<'a> Sim<'a> {
             medium,
             log: EventLog::new(opts.keep_event_records),
             vehicle_of_node: cav_ids.clone(),
-            lidar: Lidar::new(scn.sensors.lidar.clone()).map_err(sensor_err)?,
+            lidar: Lidar::new(scn.sensors.lidar.clone())
+                .map_err(sensor_err)?
+                .with_drift(&scn.sensors.drift),
             gnss: Gnss::new(scn.sensors.gnss.clone()).map_err(sensor_err)?,
             odometry,
             eval: Evaluation::new(frame_ns, egos),

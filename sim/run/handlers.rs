@@ -10,7 +10,7 @@ use crate::kernel::{Context, SimDuration, SimTime};
 /// The kernel context handlers schedule their follow-up events through.
 pub type Ctx<'a> = Context<'a, Event>;
 use crate::protocol::{self, Beacon, MessageKind, BEACON_PATH_POINTS};
-use crate::sensors::KinematicTruth;
+use crate::sensors::{KinematicTruth, LidarSweep};
 use crate::vehicle::{SensorInput, SweepInput};
 use slammot_algos::{Pose2, Pose3};
 use slammot_channel::Destination;
@@ -81,12 +81,18 @@ impl Sim<'_> {
             vehicle: v,
             sensor_z_m: self.index.ground_z_m() + lp.mount_height_m,
             fallback: start.pose,
+            drift: self.local.drift.get(cav).and_then(Option::as_ref),
+            mount_height_m: lp.mount_height_m,
         };
         let (lidar, index) = (&self.lidar, self.index);
         let sweep = self
             .local
             .sweeps
-            .get(cav, now.0, |rng| lidar.sweep(index, &sweep_ctx, now, rng))
+            .get(cav, now.0, |r| {
+                let mut out = LidarSweep::default();
+                lidar.sweep_drifting(index, &sweep_ctx, now, &mut r.lidar, &mut r.drift, &mut out);
+                out
+            })
             .ok_or_else(|| {
                 RunError::Sensors(format!("sweep of CAV {cav} at {} ns out of order", now.0))
             })?;

@@ -24,7 +24,7 @@ pub mod wheel_odometry;
 pub use drift::{BodyAttitude, BodyKinematics, MountError, SensorFrame, VehicleDrift};
 pub use error::SensorError;
 pub use gnss::{Gnss, GnssFix};
-pub use lidar::{sweep, Lidar, LidarSweep, SweepContext};
+pub use lidar::{sweep, DriftStreams, Lidar, LidarSweep, SweepContext};
 pub use params::{
     DriftParams, GnssParams, LidarParams, RoadClass, SensorParams, WheelOdometryParams,
 };
