@@ -337,7 +337,15 @@ fn mixed_pixels_appear_only_at_depth_edges_between_the_two_ranges() {
     let boxes = vec![car(5, -9.0, 4.0)];
     let ctx = Tilted { pose: Pose3::new(Pose2::IDENTITY, SENSOR_Z), tilt: None, boxes };
     let sharp = sweep(&lidar(0.0, 0.0, &DriftParams::off()), &index, &ctx, 3);
-    let l = lidar(0.0, 0.0, &only(|p| p.beam_divergence_mrad = 3.0));
+    // Every gap merges here (a long pulse), so that all edges can mix.
+    let l = lidar(
+        0.0,
+        0.0,
+        &only(|p| {
+            p.beam_divergence_mrad = 3.0;
+            p.echo_merge_gap_m = 100.0;
+        }),
+    );
     let mixed = sweep(&l, &index, &ctx, 3);
     assert_eq!(sharp.cloud.len(), mixed.cloud.len());
     assert_eq!(sharp.labels, mixed.labels, "mixing keeps each beam's label");
@@ -365,6 +373,14 @@ fn mixed_pixels_appear_only_at_depth_edges_between_the_two_ranges() {
     }
     assert!(changed > 20, "only {changed} mixed pixels");
     assert!(changed <= mixed.mixed_pixels as usize, "{changed} > {}", mixed.mixed_pixels);
+    // With the default merge gap, wider edges resolve: no point moves by more than half of it.
+    let d = only(|p| p.beam_divergence_mrad = 3.0);
+    let near = sweep(&lidar(0.0, 0.0, &d), &index, &ctx, 3);
+    assert!(near.mixed_pixels > 0);
+    for (a, b) in sharp.cloud.points.iter().zip(&near.cloud.points) {
+        let moved = (norm(a) - norm(b)).abs();
+        assert!(moved <= 0.5 * d.echo_merge_gap_m + 1e-3, "a point moved by {moved} m");
+    }
 }
 
 #[test]

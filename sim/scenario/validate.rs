@@ -303,6 +303,7 @@ fn drift(c: &mut Checks, d: &super::raw_sensors::RawDrift) -> DriftParams {
     c.closed(&k("pitch_gradient_deg_per_g"), d.pitch_gradient_deg_per_g, 0.0, 20.0);
     c.closed(&k("roll_gradient_deg_per_g"), d.roll_gradient_deg_per_g, 0.0, 20.0);
     c.closed(&k("beam_divergence_mrad"), d.beam_divergence_mrad, 0.0, 50.0);
+    c.closed(&k("echo_merge_gap_m"), d.echo_merge_gap_m, 0.0, 10.0);
     c.closed(&k("mount_translation_sigma_m"), d.mount_translation_sigma_m, 0.0, 0.5);
     c.closed(&k("mount_rotation_sigma_deg"), d.mount_rotation_sigma_deg, 0.0, 5.0);
     c.closed(&k("column_time_jitter_s"), d.column_time_jitter_s, 0.0, 0.01);
@@ -315,6 +316,7 @@ fn drift(c: &mut Checks, d: &super::raw_sensors::RawDrift) -> DriftParams {
         pitch_gradient_deg_per_g: d.pitch_gradient_deg_per_g,
         roll_gradient_deg_per_g: d.roll_gradient_deg_per_g,
         beam_divergence_mrad: d.beam_divergence_mrad,
+        echo_merge_gap_m: d.echo_merge_gap_m,
         mount_translation_sigma_m: d.mount_translation_sigma_m,
         mount_rotation_sigma_deg: d.mount_rotation_sigma_deg,
         column_time_jitter_s: d.column_time_jitter_s,

@@ -139,6 +139,10 @@ pub struct DriftParams {
     pub roll_gradient_deg_per_g: f64,
     /// Full-angle beam divergence [mrad]; 0 turns mixed pixels off.
     pub beam_divergence_mrad: f64,
+    /// Largest depth gap at which the two echoes of a straddling footprint merge into one
+    /// mixed range [m] (half the pulse length, `c tau / 2`); wider gaps resolve into the
+    /// stronger echo, the beam axis's surface.
+    pub echo_merge_gap_m: f64,
     /// Standard deviation of the per-run LiDAR mount translation error, per axis [m].
     pub mount_translation_sigma_m: f64,
     /// Standard deviation of the per-run LiDAR mount rotation error, per axis [deg].
@@ -159,6 +163,7 @@ impl Default for DriftParams {
             pitch_gradient_deg_per_g: 1.5,
             roll_gradient_deg_per_g: 5.0,
             beam_divergence_mrad: 3.0,
+            echo_merge_gap_m: 0.9,
             mount_translation_sigma_m: 0.01,
             mount_rotation_sigma_deg: 0.1,
             column_time_jitter_s: 1e-6,

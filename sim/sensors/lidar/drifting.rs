@@ -17,14 +17,14 @@
 //! are they?"; Tang et al. 2007 on mixed pixels at edges). A beam of full divergence `theta_d`
 //! lights a footprint of angular width `theta_d`. Between two neighbouring beams (adjacent
 //! channels of a column, or the same channel in consecutive columns) that hit different
-//! surfaces, the edge lies at an angle uniform over their spacing `delta`; a beam's footprint
+//! surfaces less than `echo_merge_gap_m` apart in range, the edge lies at an angle uniform over their spacing `delta`; a beam's footprint
 //! straddles it when the edge is within `theta_d / 2` of its axis, so each beam of the pair
 //! is mixed with probability `theta_d / (2 delta)` (at most 1/2) and at most one of them is. A
 //! straddling footprint (a 1D top hat) has a fraction `f`, uniform in `[0, 1/2]`, on the other
 //! surface, and the return is the energy-weighted range `r + f (r_other - r)` plus the beam's
-//! range noise (the behaviour of sensors whose echoes overlap; sensors that separate the two
-//! echoes would return one surface or both). Label and intensity stay those of the beam's
-//! axis. One draw decides each edge pair and one draws `f`, from the "lidar.mixed_pixel"
+//! range noise: the two echoes are closer than the pulse's half length `c tau / 2` and merge
+//! into one. Wider gaps resolve into two echoes, and the stronger one (the axis's surface, as
+//! `f <= 1/2`) is returned unchanged. Label and intensity stay those of the beam's axis. One draw decides each edge pair and one draws `f`, from the "lidar.mixed_pixel"
 //! stream, in column order; a beam is mixed at most once.
 //!
 //! Timestamps: each column's stamp gets an error `N(0, column_time_jitter_s)` ("lidar
@@ -54,6 +54,8 @@ pub struct DriftStreams<R> {
 pub struct RayEffects {
     /// Full-angle beam divergence [rad].
     pub divergence_rad: f64,
+    /// Largest depth gap whose echoes merge into a mixed range [m].
+    pub echo_merge_gap_m: f64,
     pub column_time_jitter_s: f64,
     pub sweep_stamp_sigma_s: f64,
 }
@@ -193,20 +195,20 @@ impl<D: Rng> Drifting<'_, D> {
     /// Mixes the current column's vertical pairs and its pairs with the previous column, then
     /// emits the previous column. `cos_el[ch]`: cosine of each channel's nominal elevation.
     pub fn mix_and_emit(&mut self, cos_el: &[f64], out: &mut LidarSweep) {
-        let theta = self.effects.divergence_rad;
+        let (theta, gap) = (self.effects.divergence_rad, self.effects.echo_merge_gap_m);
         if let (Some(s), true) = (self.streams.as_deref_mut(), theta > 0.0) {
             let rng = &mut s.mixed_pixel;
             if let Some(dv) = self.channel_step_rad {
                 let p = theta / dv;
                 for ch in 1..self.cur.hits.len() {
                     let (a, b) = self.cur.hits.split_at_mut(ch);
-                    mix_pair(&mut a[ch - 1], &mut b[0], p, rng);
+                    mix_pair(&mut a[ch - 1], &mut b[0], p, gap, rng);
                 }
             }
             for (ch, (a, b)) in self.prev.hits.iter_mut().zip(self.cur.hits.iter_mut()).enumerate()
             {
                 let p = theta / (self.column_step_rad * cos_el[ch]).max(1e-12);
-                mix_pair(a, b, p, rng);
+                mix_pair(a, b, p, gap, rng);
             }
         }
         emit(&self.prev, out);
@@ -220,11 +222,18 @@ impl<D: Rng> Drifting<'_, D> {
     }
 }
 
-/// One edge pair: when the beams hit different surfaces, one draw says whether (and which)
-/// footprint straddles the edge, a second its fraction on the other surface.
-fn mix_pair<R: Rng + ?Sized>(a: &mut Option<RayHit>, b: &mut Option<RayHit>, p: f64, rng: &mut R) {
+/// One edge pair: when the beams hit different surfaces less than `gap_m` apart in range, one
+/// draw says whether (and which) footprint straddles the edge, a second its fraction on the
+/// other surface.
+fn mix_pair<R: Rng + ?Sized>(
+    a: &mut Option<RayHit>,
+    b: &mut Option<RayHit>,
+    p: f64,
+    gap_m: f64,
+    rng: &mut R,
+) {
     let (Some(x), Some(y)) = (a.as_mut(), b.as_mut()) else { return };
-    if x.label == y.label {
+    if x.label == y.label || (x.surface_m - y.surface_m).abs() >= gap_m {
         return;
     }
     let half = (0.5 * p).min(0.5);

@@ -109,6 +109,7 @@ impl Lidar {
         self.effects = if drift.enabled {
             RayEffects {
                 divergence_rad: drift.beam_divergence_mrad * 1e-3,
+                echo_merge_gap_m: drift.echo_merge_gap_m,
                 column_time_jitter_s: drift.column_time_jitter_s,
                 sweep_stamp_sigma_s: drift.sweep_stamp_sigma_s,
             }
