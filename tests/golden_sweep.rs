@@ -2,6 +2,10 @@
 //! ideal and 802.11p radio, seed 1, 2 s) through the binary; a fixed set of columns of its
 //! `results.csv`, at 4 decimals, must equal `tests/golden/golden_sweep.csv` byte for byte.
 //!
+//! The same sweep with `[sensors.drift] enabled = false` must equal
+//! `tests/golden/golden_sweep_drift_off.csv`, the table of the ideal sensor from before the
+//! drift sources existed (never re-blessed: it shows that drift off changes nothing).
+//!
 //! Rebless after an intended change of the models:
 //! `SLAMMOT_BLESS=1 cargo test --test golden_sweep` (then review the diff of the golden file).
 
@@ -27,11 +31,10 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn run_sweep(out: &Path) {
-    let scenario = root().join("tests/data/golden_sweep.toml");
+fn run_sweep(scenario: &Path, out: &Path) {
     let o = Command::new(env!("CARGO_BIN_EXE_slammot"))
         .arg("sweep")
-        .arg(&scenario)
+        .arg(scenario)
         .arg("--out")
         .arg(out)
         .args(["--jobs", "2", "--quiet"])
@@ -93,7 +96,7 @@ fn table(csv_path: &Path) -> String {
 fn golden_sweep_table_is_unchanged() {
     let tmp = tempfile::tempdir().unwrap_or_else(|e| panic!("temp dir: {e}"));
     let out = tmp.path().join("out");
-    run_sweep(&out);
+    run_sweep(&root().join("tests/data/golden_sweep.toml"), &out);
     let got = table(&out.join("results.csv"));
     let golden = root().join("tests/golden/golden_sweep.csv");
     if std::env::var("SLAMMOT_BLESS").is_ok_and(|v| v == "1") {
@@ -113,5 +116,25 @@ fn golden_sweep_table_is_unchanged() {
          {want}--- got\n{got}If the change is intended, rerun with \
          SLAMMOT_BLESS=1 cargo test --test golden_sweep and review the diff.",
         golden.display()
+    );
+}
+
+#[test]
+fn golden_sweep_with_drift_off_is_the_ideal_sensors_table() {
+    let tmp = tempfile::tempdir().unwrap_or_else(|e| panic!("temp dir: {e}"));
+    let src = std::fs::read_to_string(root().join("tests/data/golden_sweep.toml"))
+        .unwrap_or_else(|e| panic!("golden scenario: {e}"));
+    let scenario = tmp.path().join("golden_sweep.toml");
+    std::fs::write(&scenario, src + "\n[sensors.drift]\nenabled = false\n")
+        .unwrap_or_else(|e| panic!("{}: {e}", scenario.display()));
+    let out = tmp.path().join("out");
+    run_sweep(&scenario, &out);
+    let got = table(&out.join("results.csv"));
+    let golden = root().join("tests/golden/golden_sweep_drift_off.csv");
+    let want =
+        std::fs::read_to_string(&golden).unwrap_or_else(|e| panic!("{}: {e}", golden.display()));
+    assert!(
+        got == want,
+        "drift off changed the golden sweep table\n--- expected\n{want}--- got\n{got}"
     );
 }
