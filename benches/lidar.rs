@@ -1,13 +1,19 @@
 //! LiDAR ray-casting throughput [rays/s] for one full 64-channel sweep on one core, in a
 //! synthetic intersection like OPV2V's: 20 buildings at the corners (some with many-edged
 //! footprints), 20 trees (trunk + crown) and 12 poles, 25 moving vehicles, an ego moving at
-//! 10 m/s. Also the radio's building-obstruction query rate [queries/s].
+//! 10 m/s. Also the radio's building-obstruction query rate [queries/s], and the same sweep
+//! with every drift source on (tilted body on an ISO 8608 class A road while braking, mount
+//! error, mixed pixels, timestamp errors).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use slammot::kernel::SimTime;
-use slammot::sensors::{Lidar, LidarParams, LidarSweep, StaticIndex, SweepContext};
+use slammot::sensors::drift::rot::Mat3;
+use slammot::sensors::{
+    BodyKinematics, DriftParams, DriftStreams, Lidar, LidarParams, LidarSweep, StaticIndex,
+    SweepContext, VehicleDrift,
+};
 use slammot::world::scene::{DynamicBox, Shape, StaticKind, StaticObject, StaticScene};
 use slammot_algos::{Box3, OrientedBox, Pose2, Pose3};
 use std::f64::consts::{FRAC_PI_2, TAU};
@@ -111,6 +117,32 @@ impl SweepContext for Traffic {
     }
 }
 
+/// [`Traffic`] with the ego's drift: braking at 2 m/s^2 in a gentle left curve.
+struct Drifted(VehicleDrift);
+
+impl SweepContext for Drifted {
+    fn sensor_pose(&self, t: SimTime) -> Pose3 {
+        self.sensor_frame(t).0
+    }
+    fn sensor_frame(&self, t: SimTime) -> (Pose3, Option<Mat3>) {
+        let s = t.as_secs_f64();
+        let k = BodyKinematics {
+            route_s_m: 10.0 * s,
+            speed_mps: 10.0,
+            yaw_rate_rps: 0.1,
+            accel_mps2: -2.0,
+        };
+        let (p, tilt) = self.0.sweep_frame(Traffic::vehicle_pose(0, s), 0.0, &k);
+        (p, Some(tilt))
+    }
+    fn dynamic_boxes(&self, t: SimTime) -> Vec<DynamicBox> {
+        Traffic.dynamic_boxes(t)
+    }
+    fn ego_vehicle_id(&self) -> Option<u32> {
+        Some(0)
+    }
+}
+
 fn bench_sweep(c: &mut Criterion) {
     let index = StaticIndex::new(&intersection_scene()).unwrap_or_else(|e| panic!("scene: {e}"));
     let lidar = Lidar::new(LidarParams::default()).unwrap_or_else(|e| panic!("lidar: {e}"));
@@ -136,6 +168,25 @@ fn bench_sweep(c: &mut Criterion) {
     g.bench_function("sweep_64ch_intersection_noiseless", |b| {
         b.iter(|| exact.sweep_into(&index, &Traffic, SimTime::ZERO, &mut rng, &mut out))
     });
+    // Every drift source on, at the defaults.
+    let d = DriftParams::default();
+    let drifting =
+        Lidar::new(LidarParams::default()).unwrap_or_else(|e| panic!("lidar: {e}")).with_drift(&d);
+    let (mut road, mut mount) = (ChaCha8Rng::seed_from_u64(2), ChaCha8Rng::seed_from_u64(3));
+    let drift = VehicleDrift::new(&d, drifting.params(), 200.0, &mut road, &mut mount)
+        .unwrap_or_else(|| panic!("drift on"));
+    let ctx = Drifted(drift);
+    let mut streams = DriftStreams {
+        mixed_pixel: ChaCha8Rng::seed_from_u64(4),
+        column_jitter: ChaCha8Rng::seed_from_u64(5),
+        sweep_stamp: ChaCha8Rng::seed_from_u64(6),
+    };
+    g.bench_function("sweep_64ch_intersection_drift", |b| {
+        b.iter(|| {
+            drifting.sweep_drifting(&index, &ctx, SimTime::ZERO, &mut rng, &mut streams, &mut out)
+        })
+    });
+    eprintln!("drift sweep: {} points, {} mixed", out.cloud.len(), out.mixed_pixels);
     let empty = StaticIndex::new(&StaticScene { objects: vec![], ..intersection_scene() })
         .unwrap_or_else(|e| panic!("scene: {e}"));
     g.bench_function("sweep_64ch_ground_only", |b| {
