@@ -187,6 +187,22 @@ fn bench_sweep(c: &mut Criterion) {
         })
     });
     eprintln!("drift sweep: {} points, {} mixed", out.cloud.len(), out.mixed_pixels);
+    // Its two halves: the tilted frame alone (no streams), the per-ray effects alone (level).
+    g.bench_function("sweep_64ch_intersection_drift_tilt_only", |b| {
+        b.iter(|| drifting.sweep_into(&index, &ctx, SimTime::ZERO, &mut rng, &mut out))
+    });
+    g.bench_function("sweep_64ch_intersection_drift_effects_only", |b| {
+        b.iter(|| {
+            drifting.sweep_drifting(
+                &index,
+                &Traffic,
+                SimTime::ZERO,
+                &mut rng,
+                &mut streams,
+                &mut out,
+            )
+        })
+    });
     let empty = StaticIndex::new(&StaticScene { objects: vec![], ..intersection_scene() })
         .unwrap_or_else(|e| panic!("scene: {e}"));
     g.bench_function("sweep_64ch_ground_only", |b| {
