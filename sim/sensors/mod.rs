@@ -8,6 +8,7 @@
 //!                                                         +--> building_blocks,
 //!                                                              nearest_building_m
 //!  vehicle truth (pose, speed, yaw rate) --> Gnss::fix, WheelOdometry::sample
+//!  vehicle truth + VehicleDrift (road, mount) --> true LiDAR frame (drift::SensorFrame)
 //! ```
 //!
 //! Every random draw comes from a generator the caller passes in (a seeded ChaCha stream).

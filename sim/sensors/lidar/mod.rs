@@ -9,7 +9,8 @@
 //! ```
 //!
 //! Model, and what it simplifies:
-//! - The sensor frame is the LiDAR's pose from the context (x forward, z up, no roll/pitch).
+//! - The sensor frame is the LiDAR's pose from the context (x forward, z up), level unless the
+//!   context tilts it (body attitude, mount error: see the last item).
 //!   Points are in the sensor frame at the time their column fired: a moving sensor gives a
 //!   motion-distorted sweep. All channels of a column fire at the same instant.
 //! - Vehicles are frozen within each of the time slices, evaluated at the slice's middle
