@@ -55,3 +55,47 @@ impl SweepContext for WorldSweepContext<'_> {
         Some(self.vehicle as u32)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::local::LocalProducts;
+    use crate::sensors::drift::rot;
+
+    /// The frame the LiDAR fires from is the ground truth the run exposes, at every instant.
+    #[test]
+    fn the_lidar_fires_from_the_exposed_true_frame() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/golden_sweep.toml");
+        let scn = crate::scenario::load_scenario(std::path::Path::new(path))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let local = LocalProducts::new(&scn, 1, false).unwrap_or_else(|e| panic!("{e}"));
+        let h = scn.sensors.lidar.mount_height_m;
+        let v = local.world.cav_ids()[0];
+        let ctx = WorldSweepContext {
+            world: &local.world,
+            vehicle: v,
+            sensor_z_m: local.index.ground_z_m() + h,
+            fallback: Pose2::IDENTITY,
+            drift: local.drift[0].as_ref(),
+            mount_height_m: h,
+        };
+        let mut tilted = 0;
+        for k in 0..40 {
+            let t = SimTime(k * 50_000_000);
+            let Some(truth) = local.true_sensor_frame(0, t, h) else { continue };
+            let (pose, tilt) = ctx.sensor_frame(t);
+            let r = rot::mul(&rot::rot_z(pose.pose2.yaw_rad), &tilt.unwrap_or(rot::IDENTITY));
+            let p = [pose.pose2.x_m, pose.pose2.y_m, pose.z_m];
+            for i in 0..3 {
+                assert!((p[i] - truth.position_m[i]).abs() < 1e-12, "t {t:?}: {p:?} vs truth");
+                for j in 0..3 {
+                    assert!((r[i][j] - truth.rotation[i][j]).abs() < 1e-12);
+                }
+            }
+            // Defaults are on: the sensor is not level.
+            let [roll, pitch, _] = truth.rpy_rad();
+            tilted += usize::from(roll != 0.0 && pitch != 0.0);
+        }
+        assert!(tilted > 10, "only {tilted} tilted instants");
+    }
+}
