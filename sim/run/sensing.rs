@@ -86,10 +86,10 @@ mod tests {
             let (pose, tilt) = ctx.sensor_frame(t);
             let r = rot::mul(&rot::rot_z(pose.pose2.yaw_rad), &tilt.unwrap_or(rot::IDENTITY));
             let p = [pose.pose2.x_m, pose.pose2.y_m, pose.z_m];
-            for i in 0..3 {
+            for (i, row) in r.iter().enumerate() {
                 assert!((p[i] - truth.position_m[i]).abs() < 1e-12, "t {t:?}: {p:?} vs truth");
-                for j in 0..3 {
-                    assert!((r[i][j] - truth.rotation[i][j]).abs() < 1e-12);
+                for (x, y) in row.iter().zip(&truth.rotation[i]) {
+                    assert!((x - y).abs() < 1e-12, "t {t:?}: {r:?} vs {:?}", truth.rotation);
                 }
             }
             // Defaults are on: the sensor is not level.
