@@ -225,6 +225,7 @@ impl<D: Rng> Drifting<'_, D> {
 /// One edge pair: when the beams hit different surfaces less than `gap_m` apart in range, one
 /// draw says whether (and which) footprint straddles the edge, a second its fraction on the
 /// other surface.
+#[inline]
 fn mix_pair<R: Rng + ?Sized>(
     a: &mut Option<RayHit>,
     b: &mut Option<RayHit>,
@@ -233,7 +234,7 @@ fn mix_pair<R: Rng + ?Sized>(
     rng: &mut R,
 ) {
     let (Some(x), Some(y)) = (a.as_mut(), b.as_mut()) else { return };
-    if x.label == y.label || (x.surface_m - y.surface_m).abs() >= gap_m {
+    if (x.surface_m - y.surface_m).abs() >= gap_m || x.label == y.label {
         return;
     }
     let half = (0.5 * p).min(0.5);
@@ -252,6 +253,7 @@ fn mix_pair<R: Rng + ?Sized>(
     }
 }
 
+#[inline]
 fn emit(col: &ColumnHits, out: &mut LidarSweep) {
     for h in col.hits.iter().flatten().filter(|h| !h.dropped) {
         let r = (h.range_m + h.noise_m).max(0.0);
