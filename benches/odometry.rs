@@ -7,11 +7,11 @@
 //!
 //! `cargo bench --bench odometry` (set `SLAMMOT_BENCH_ODOM_SWEEPS` for another count).
 
-use slammot::kernel::{RngStreams, SimDuration, SimTime};
+use slammot::kernel::{SimDuration, SimTime};
 use slammot::local::LocalProducts;
 use slammot::run::sensing::WorldSweepContext;
 use slammot::scenario::load_scenario;
-use slammot::sensors::Lidar;
+use slammot::sensors::{Lidar, LidarSweep};
 use slammot_algos::slam::odometry::{MotionPrior, OdometryKind};
 use slammot_algos::{PointCloud, Pose2};
 use std::path::Path;
@@ -31,14 +31,14 @@ fn main() -> Result<(), BoxError> {
     let scn = load_scenario(&path)?;
     let local = LocalProducts::new(&scn, scn.scenario.seed, false)?;
     let world = &local.world;
-    let vehicle = world
+    let cav = world
         .cav_ids()
         .into_iter()
-        .find(|&v| world.vehicles()[v].name == "cav_w")
+        .position(|v| world.vehicles()[v].name == "cav_w")
         .ok_or("no cav_w in the bundled intersection")?;
+    let vehicle = world.cav_ids()[cav];
     let lidar = Lidar::new(scn.sensors.lidar.clone())?;
     let period = SimDuration::from_secs_f64(1.0 / scn.sensors.lidar.frame_rate_hz);
-    let mut rng = RngStreams::new(scn.scenario.seed).stream(vehicle as u64, "lidar");
     let h = scn.sensors.lidar.mount_height_m;
     let layout = slammot::local::lidar_layout(&scn)?;
     let mut scans: Vec<(PointCloud, MotionPrior, Pose2)> = Vec::new();
@@ -50,8 +50,19 @@ fn main() -> Result<(), BoxError> {
             vehicle,
             sensor_z_m: local.index.ground_z_m() + h,
             fallback: s.pose,
+            drift: local.drift.get(cav).and_then(Option::as_ref),
+            mount_height_m: h,
         };
-        let cloud = lidar.sweep(&local.index, &ctx, t, &mut rng).cloud;
+        // The sweep as a run casts it (drift sources of the scenario included).
+        let sweep = local
+            .sweeps
+            .get(cav, t.0, |r| {
+                let mut out = LidarSweep::default();
+                lidar.sweep_drifting(&local.index, &ctx, t, &mut r.lidar, &mut r.drift, &mut out);
+                out
+            })
+            .ok_or("sweeps out of order")?;
+        let cloud = (*sweep.cloud).clone();
         let prior = MotionPrior::Wheel { speed_mps: s.speed_mps, yaw_rate_radps: s.yaw_rate_rps };
         scans.push((cloud, prior, s.pose));
     }
