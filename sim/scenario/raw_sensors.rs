@@ -1,7 +1,7 @@
 //! Raw mirrors of the sensor parameter structs of `crate::sensors` (same keys, defaults taken
 //! from their `Default` impls), so that the sensor contract needs no serde attributes.
 
-use crate::sensors::{DriftParams, GnssParams, LidarParams, RoadClass, WheelOdometryParams};
+use crate::sensors::{DriftParams, GnssParams, LidarParams, WheelOdometryParams};
 use serde::Deserialize;
 
 /// `[sensors]`.
@@ -92,40 +92,6 @@ impl Default for RawOdometry {
     }
 }
 
-/// `[sensors.drift]`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct RawDrift {
-    pub enabled: bool,
-    pub road_class: RoadClass,
-    pub wheelbase_m: f64,
-    pub track_width_m: f64,
-    pub pitch_gradient_deg_per_g: f64,
-    pub roll_gradient_deg_per_g: f64,
-    pub beam_divergence_mrad: f64,
-    pub echo_merge_gap_m: f64,
-    pub mount_translation_sigma_m: f64,
-    pub mount_rotation_sigma_deg: f64,
-    pub column_time_jitter_s: f64,
-    pub sweep_stamp_sigma_s: f64,
-}
-
-impl Default for RawDrift {
-    fn default() -> Self {
-        let d = DriftParams::default();
-        Self {
-            enabled: d.enabled,
-            road_class: d.road_class,
-            wheelbase_m: d.wheelbase_m,
-            track_width_m: d.track_width_m,
-            pitch_gradient_deg_per_g: d.pitch_gradient_deg_per_g,
-            roll_gradient_deg_per_g: d.roll_gradient_deg_per_g,
-            beam_divergence_mrad: d.beam_divergence_mrad,
-            echo_merge_gap_m: d.echo_merge_gap_m,
-            mount_translation_sigma_m: d.mount_translation_sigma_m,
-            mount_rotation_sigma_deg: d.mount_rotation_sigma_deg,
-            column_time_jitter_s: d.column_time_jitter_s,
-            sweep_stamp_sigma_s: d.sweep_stamp_sigma_s,
-        }
-    }
-}
+/// `[sensors.drift]`: read straight into the sensor's settings (strict, defaults filled in);
+/// `validate` checks the ranges.
+pub type RawDrift = DriftParams;

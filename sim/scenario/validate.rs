@@ -308,20 +308,7 @@ fn drift(c: &mut Checks, d: &super::raw_sensors::RawDrift) -> DriftParams {
     c.closed(&k("mount_rotation_sigma_deg"), d.mount_rotation_sigma_deg, 0.0, 5.0);
     c.closed(&k("column_time_jitter_s"), d.column_time_jitter_s, 0.0, 0.01);
     c.closed(&k("sweep_stamp_sigma_s"), d.sweep_stamp_sigma_s, 0.0, 0.1);
-    DriftParams {
-        enabled: d.enabled,
-        road_class: d.road_class,
-        wheelbase_m: d.wheelbase_m,
-        track_width_m: d.track_width_m,
-        pitch_gradient_deg_per_g: d.pitch_gradient_deg_per_g,
-        roll_gradient_deg_per_g: d.roll_gradient_deg_per_g,
-        beam_divergence_mrad: d.beam_divergence_mrad,
-        echo_merge_gap_m: d.echo_merge_gap_m,
-        mount_translation_sigma_m: d.mount_translation_sigma_m,
-        mount_rotation_sigma_deg: d.mount_rotation_sigma_deg,
-        column_time_jitter_s: d.column_time_jitter_s,
-        sweep_stamp_sigma_s: d.sweep_stamp_sigma_s,
-    }
+    d.clone()
 }
 
 /// A section validated by its consumer; on error the problem is recorded and defaults used.

@@ -124,6 +124,7 @@ impl RoadClass {
 /// Defaults are on, at the figures cited in the docs; `enabled = false` turns all off (the
 /// sweep is then bit-identical to the ideal sensor's).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct DriftParams {
     /// Master switch: `false` turns every source below off.
     pub enabled: bool,

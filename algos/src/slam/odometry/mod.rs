@@ -44,6 +44,7 @@
 mod deskew;
 pub mod feature;
 mod icp;
+mod keyframe;
 mod prediction;
 mod registration;
 mod threshold;

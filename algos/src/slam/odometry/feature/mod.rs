@@ -222,12 +222,14 @@ impl FeatureOdometry {
     }
 
     fn is_keyframe(&mut self, first: bool, pose: &Se3) -> bool {
-        let rel = self.keyframe.between(pose);
-        let yaw_rad = rel.rotation.euler_angles().2.abs();
         let p = &self.params;
         let key = first
-            || rel.translation_m.norm() > p.keyframe_distance_m
-            || yaw_rad > p.keyframe_yaw_rad;
+            || super::keyframe::passed(
+                &self.keyframe,
+                pose,
+                p.keyframe_distance_m,
+                p.keyframe_yaw_rad,
+            );
         if key {
             self.keyframe = *pose;
         }
