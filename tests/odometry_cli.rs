@@ -140,6 +140,24 @@ fn runs_on_the_scans_of_a_short_bundled_run() -> TestResult {
     let truth = read_kitti_poses(std::fs::read_to_string(scans.join("gt_poses.txt"))?.as_bytes())?;
     let times = std::fs::read_to_string(scans.join("times.txt"))?;
     assert_eq!((truth.len(), times.lines().count()), (bins, bins));
+    // The ground truth is where the LiDAR truly was (the bundled scene has its drift sources
+    // on: body attitude and mount error), not the nominal mount.
+    let local = slammot::local::LocalProducts::new(&scn, scn.scenario.seed, false)?;
+    let k = local.world.cav_ids().iter().position(|&v| local.world.vehicles()[v].name == *cav);
+    let k = k.ok_or("ego is a CAV")?;
+    let h = scn.sensors.lidar.mount_height_m;
+    for (line, pose) in times.lines().zip(&truth) {
+        let t_ns = (line.trim().parse::<f64>()? * 1e9).round() as u64;
+        let f = local.true_sensor_frame(k, slammot::kernel::SimTime(t_ns), h).ok_or("in world")?;
+        let want = f.to_se3();
+        assert!((pose.translation_m - want.translation_m).norm() < 1e-6, "{t_ns}: position");
+        assert!(pose.rotation.angle_to(&want.rotation) < 1e-6, "{t_ns}: rotation");
+    }
+    let tilted = |p: &&slammot_algos::Se3| {
+        let (roll, pitch, _) = p.rotation.euler_angles();
+        roll.abs() > 1e-6 || pitch.abs() > 1e-6
+    };
+    assert!(truth.iter().any(|p| tilted(&p)), "the true frames have roll or pitch");
     let out = dir.path().join("odometry");
     let o = slammot(&["odometry", path_str(&scans)?, "--out", path_str(&out)?])?;
     assert!(o.status.success(), "{:?}\n{}", o.status, text(&o.stderr));

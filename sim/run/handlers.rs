@@ -12,7 +12,7 @@ pub type Ctx<'a> = Context<'a, Event>;
 use crate::protocol::{self, Beacon, MessageKind, BEACON_PATH_POINTS};
 use crate::sensors::{KinematicTruth, LidarSweep};
 use crate::vehicle::{SensorInput, SweepInput};
-use slammot_algos::{Pose2, Pose3};
+use slammot_algos::{Pose2, Pose3, Se3};
 use slammot_channel::Destination;
 use std::sync::Arc;
 
@@ -97,12 +97,17 @@ impl Sim<'_> {
                 RunError::Sensors(format!("sweep of CAV {cav} at {} ns out of order", now.0))
             })?;
         self.sensor_log.lidar(now, cav, &sweep);
+        let base = Pose3::new(start.pose, self.index.ground_z_m());
+        let mount = Pose3::new(Pose2::IDENTITY, lp.mount_height_m);
+        let nominal = Se3::from_pose3(&base) * Se3::from_pose3(&mount);
         let event = SweepEvent {
             t: now,
             cav,
             name: &self.cavs[cav].name,
-            base: Pose3::new(start.pose, self.index.ground_z_m()),
-            mount: Pose3::new(Pose2::IDENTITY, lp.mount_height_m),
+            base,
+            mount,
+            sensor_truth: (self.local.true_sensor_frame(cav, now, lp.mount_height_m))
+                .map_or(nominal, |f| f.to_se3()),
             cloud: &sweep.cloud,
         };
         for sink in &mut self.sinks {

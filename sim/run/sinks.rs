@@ -27,6 +27,9 @@ pub struct SweepEvent<'a> {
     /// The vehicle base in the world and the LiDAR on the base, at the sweep start.
     pub base: Pose3,
     pub mount: Pose3,
+    /// Where the LiDAR truly was at the sweep start (body attitude and mount error included;
+    /// `base * mount` with drift off).
+    pub sensor_truth: Se3,
     pub cloud: &'a PointCloud,
 }
 
@@ -135,7 +138,7 @@ impl Sink for KittiScans {
         let (name, scans) = &mut self.scans[e.cav];
         let n = scans.len();
         *name = e.name.to_string();
-        scans.push((e.t.0, Se3::from_pose3(&e.base) * Se3::from_pose3(&e.mount)));
+        scans.push((e.t.0, e.sensor_truth));
         let path = dir.join(format!("{n:06}.bin"));
         let mut buf = Vec::new();
         write_kitti_bin(&mut buf, e.cloud).map_err(|err| RunError::Io {

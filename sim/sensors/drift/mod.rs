@@ -69,6 +69,18 @@ pub struct SensorFrame {
 }
 
 impl SensorFrame {
+    /// The frame as a rigid transform (sensor to world).
+    pub fn to_se3(&self) -> slammot_algos::Se3 {
+        let r = &self.rotation;
+        let m = nalgebra::Matrix3::from_row_slice(&[
+            r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
+        ]);
+        let rotation = nalgebra::UnitQuaternion::from_rotation_matrix(
+            &nalgebra::Rotation3::from_matrix_unchecked(m),
+        );
+        slammot_algos::Se3::new(rotation, nalgebra::Vector3::from(self.position_m))
+    }
+
     /// `(roll, pitch, yaw)` of the rotation, z-y-x convention [rad].
     pub fn rpy_rad(&self) -> [f64; 3] {
         rot::to_rpy(&self.rotation)
