@@ -120,7 +120,7 @@ pub struct OdometryArgs {
     /// Folder of `.bin` scans (e.g. `kitti/<cav>` of a run with `[output] kitti_scans = true`).
     pub dir: PathBuf,
     /// Odometry stage of the registry.
-    #[arg(long, default_value = "icp", value_parser = clap::builder::PossibleValuesParser::new(super::odometry_cmd::method_names()))]
+    #[arg(long, default_value = "icp", value_parser = clap::builder::PossibleValuesParser::new(method_names()))]
     pub method: String,
     /// Time between scans [s].
     #[arg(long, default_value_t = 0.1)]
@@ -135,4 +135,9 @@ pub struct OdometryArgs {
     /// range, mount height), as a run's CAVs have it; without it the stage has its defaults.
     #[arg(long)]
     pub scenario: Option<PathBuf>,
+}
+
+/// The names of the odometry registry, for `--method`.
+pub fn method_names() -> Vec<&'static str> {
+    slammot_algos::slam::odometry::OdometryKind::ALL.iter().map(|k| k.name()).collect()
 }

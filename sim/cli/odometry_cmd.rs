@@ -9,18 +9,13 @@
 //!                                                                     degenerate sweeps
 //! ```
 
-use super::args::OdometryArgs;
+use super::args::{method_names, OdometryArgs};
 use super::CliError;
 use slammot_algos::slam::odometry::{Odometry, OdometryKind};
 use slammot_algos::{PointCloud, Se3};
 use slammot_reports::export::{read_kitti_bin, write_kitti_poses, write_tum_se3};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-
-/// The names of the odometry registry, for `--method`.
-pub fn method_names() -> Vec<&'static str> {
-    OdometryKind::ALL.iter().map(|k| k.name()).collect()
-}
 
 /// The `.bin` files of `dir`, sorted by file name.
 fn bin_files(dir: &Path) -> Result<Vec<PathBuf>, CliError> {

@@ -7,8 +7,7 @@ use super::events::Event;
 use super::outcomes::Outcomes;
 use super::radio::RadioGeometry;
 use super::sinks::{BevSnapshot, KittiScans, RecordingSink, Sink};
-use super::tallies::{SensorLog, Tallies};
-use super::trajectory::OdometryLog;
+use super::tallies::{OdometryLog, SensorLog, Tallies};
 use crate::config::SectionError;
 use crate::kernel::{
     Context, EventLog, EventQueue, EventRecord, Handler, RngStreams, SimDuration, SimTime,
@@ -186,7 +185,7 @@ pub(super) struct Sim<'a> {
     pub tallies: Tallies,
     pub outcomes: Outcomes,
     pub sensor_log: SensorLog,
-    /// The CAVs' odometry estimates (see [`super::trajectory`]).
+    /// The CAVs' odometry estimates (judged in `trajectory.rs`).
     pub odometry_log: OdometryLog,
     /// Recording and scan exports (see [`super::sinks`]).
     pub sinks: Vec<Box<dyn Sink>>,

@@ -1,11 +1,12 @@
-//! What a run tallies while it goes: rejected deliveries, the ground-truth instants, and
-//! sensor statistics (message counts are in `outcomes`). Plain data, written out by `outputs`.
+//! What a run tallies while it goes: rejected deliveries, the ground-truth instants, sensor
+//! statistics and the CAVs' odometry estimates (message counts are in `outcomes`). Plain data, written out by `outputs`.
 
 use crate::kernel::SimTime;
 use crate::local::SweepProduct;
 use crate::record::Recorder;
 use crate::sensors::{GnssFix, KinematicTruth, WheelOdometrySample};
 use crate::world::World;
+use slammot_algos::slam::odometry::OdometryEstimate;
 use slammot_algos::Pose2;
 use std::collections::BTreeMap;
 
@@ -92,4 +93,27 @@ pub fn record_vehicles(
         })
         .collect();
     r.vehicles(t.0, &items)
+}
+
+/// Every odometry estimate of every CAV, in stamp order.
+#[derive(Debug, Default)]
+pub struct OdometryLog {
+    per_cav: Vec<Vec<OdometryEstimate>>,
+}
+
+impl OdometryLog {
+    pub fn record(&mut self, cav: usize, e: OdometryEstimate) {
+        if self.per_cav.len() <= cav {
+            self.per_cav.resize(cav + 1, Vec::new());
+        }
+        self.per_cav[cav].push(e);
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.per_cav.iter().all(Vec::is_empty)
+    }
+
+    pub fn of(&self, cav: usize) -> &[OdometryEstimate] {
+        self.per_cav.get(cav).map_or(&[], Vec::as_slice)
+    }
 }

@@ -15,34 +15,10 @@
 //! truth files describe the same frame. Errors are planar (x, y; RPE rotation in yaw).
 
 use super::driver::Sim;
-use slammot_algos::slam::odometry::OdometryEstimate;
 use slammot_algos::{Pose2, Pose3, Se3};
 use slammot_reports::metrics::trajectory::{
     ate, rpe_segments, Alignment, Segment, StampedPose, TrajectoryParams,
 };
-
-/// Every odometry estimate of every CAV, in stamp order.
-#[derive(Debug, Default)]
-pub struct OdometryLog {
-    per_cav: Vec<Vec<OdometryEstimate>>,
-}
-
-impl OdometryLog {
-    pub fn record(&mut self, cav: usize, e: OdometryEstimate) {
-        if self.per_cav.len() <= cav {
-            self.per_cav.resize(cav + 1, Vec::new());
-        }
-        self.per_cav[cav].push(e);
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.per_cav.iter().all(Vec::is_empty)
-    }
-
-    pub fn of(&self, cav: usize) -> &[OdometryEstimate] {
-        self.per_cav.get(cav).map_or(&[], Vec::as_slice)
-    }
-}
 
 /// One CAV's odometry, anchored in the world, with the ground truth at the same stamps.
 #[derive(Debug, Clone, Default)]
