@@ -72,7 +72,9 @@ fn bench(c: &mut Criterion) {
     });
     let grid = maps[0].grid;
     g.bench_function("codec_full_features_encode_decode", |b| {
-        b.iter(|| codec::decode_features(&codec::encode_full_features(&maps[0]), &grid))
+        b.iter(|| {
+            codec::decode_features(&codec::encode_full_features(&maps[0]), &grid, maps[0].channels)
+        })
     });
     let sparse = maps[0].select_cells(
         &conf
@@ -83,7 +85,9 @@ fn bench(c: &mut Criterion) {
             .collect::<Vec<_>>(),
     );
     g.bench_function("codec_sparse_features_encode_decode", |b| {
-        b.iter(|| codec::decode_features(&codec::encode_sparse_features(&sparse), &grid))
+        b.iter(|| {
+            codec::decode_features(&codec::encode_sparse_features(&sparse), &grid, sparse.channels)
+        })
     });
     g.bench_function("codec_request_map_encode_decode", |b| {
         b.iter(|| {

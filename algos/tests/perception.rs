@@ -15,7 +15,7 @@ use slammot_algos::perception::selection::{
 use slammot_algos::perception::synthetic::{car, wall, SceneBox, SyntheticLidar};
 use slammot_algos::perception::{
     decode_boxes, rotated_nms, BevDetector, BevGrid, ClassicalBevDetector, DecoderParams,
-    Detection, DetectorParams, FrontEnd, PillarParams,
+    Detection, DetectorParams, FrontEnd, PillarParams, NUM_CHANNELS,
 };
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -207,7 +207,8 @@ fn run_policy(
             other => panic!("unexpected payload {other:?}"),
         };
         bytes += msg.len();
-        let map = codec::decode_features(&msg, &grid).map_err(|e| format!("{e}"));
+        let map =
+            codec::decode_features(&msg, &grid, fe.features.channels).map_err(|e| format!("{e}"));
         received.push((*id, map.unwrap_or_else(|e| panic!("decode: {e}"))));
     }
     (received, bytes)
@@ -371,11 +372,14 @@ fn codec_round_trips() {
     let full = codec::encode_full_features(&c.a.features);
     assert_eq!(full.len(), 2 + 10 + grid.num_cells() * slammot_algos::perception::NUM_CHANNELS * 4);
     assert_eq!(
-        codec::decode_features(&full, &grid).as_ref().map(|m| &m.data),
+        codec::decode_features(&full, &grid, NUM_CHANNELS).as_ref().map(|m| &m.data),
         Ok(&c.a.features.data)
     );
     let sparse = c.a.features.select_cells(&c.a.dynamic.indices());
-    assert_eq!(codec::decode_features(&codec::encode_sparse_features(&sparse), &grid), Ok(sparse));
+    assert_eq!(
+        codec::decode_features(&codec::encode_sparse_features(&sparse), &grid, NUM_CHANNELS),
+        Ok(sparse)
+    );
     let boxes = codec::decode_boxes(&codec::encode_boxes(&c.a.detections)).unwrap_or_default();
     assert_eq!(boxes.len(), c.a.detections.len());
     for (a, b) in boxes.iter().zip(&c.a.detections) {
@@ -403,6 +407,21 @@ fn sparse_masks_travel_run_length_coded() {
 }
 
 #[test]
+fn a_feature_message_declaring_other_channels_is_refused_before_allocating() {
+    // A valid sparse map with no cells, its header rewritten to 65,535 channels: decoding it
+    // onto the OPV2V grid would allocate 65,535 values a cell (gigabytes) from a few bytes.
+    let grid = BevGrid::square_51_2m();
+    let empty = slammot_algos::perception::FeatureMap::empty(grid, NUM_CHANNELS);
+    let mut msg = codec::encode_sparse_features(&empty);
+    assert!(msg.len() < 32, "{} bytes", msg.len());
+    assert!(codec::decode_features(&msg, &grid, NUM_CHANNELS).is_ok());
+    // Header: version, kind, rows u32, cols u32, then the channel count u16 (little endian).
+    msg[10..12].copy_from_slice(&u16::MAX.to_le_bytes());
+    let e = codec::decode_features(&msg, &grid, NUM_CHANNELS).expect_err("other channels");
+    assert!(e.to_string().contains("65535"), "{e}");
+}
+
+#[test]
 fn decoders_never_panic_on_garbage() {
     use rand::{Rng, RngCore};
     let grid = BevGrid::square_51_2m();
@@ -410,7 +429,7 @@ fn decoders_never_panic_on_garbage() {
         [
             codec::decode_mask(b).is_ok(),
             codec::decode_quantized(b).is_ok(),
-            codec::decode_features(b, &grid).is_ok(),
+            codec::decode_features(b, &grid, NUM_CHANNELS).is_ok(),
             codec::decode_boxes(b).is_ok(),
             codec::decode_points(b).is_ok(),
             codec::decode_descriptors(b).is_ok(),

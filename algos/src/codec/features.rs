@@ -37,7 +37,10 @@ pub fn encode_sparse_features(m: &FeatureMap) -> Vec<u8> {
     w.buf
 }
 
-fn read_header(r: &mut Reader, grid: &BevGrid) -> Result<usize, CodecError> {
+/// The declared size, checked against the receiver's `grid` and `channels` before anything is
+/// allocated: a sparse map decodes onto a dense one of `cells x channels` values, so a declared
+/// channel count the receiver does not use would let a few bytes allocate gigabytes.
+fn read_header(r: &mut Reader, grid: &BevGrid, channels: usize) -> Result<usize, CodecError> {
     let (rows, cols) = read_dims(r)?;
     if rows != grid.rows() || cols != grid.cols() {
         return Err(CodecError::invalid(
@@ -50,18 +53,26 @@ fn read_header(r: &mut Reader, grid: &BevGrid) -> Result<usize, CodecError> {
         ));
     }
     let ch = usize::from(r.u16()?);
-    if ch == 0 {
-        return Err(CodecError::invalid("channels", "0"));
+    if ch != channels {
+        return Err(CodecError::invalid(
+            "channels",
+            format!("{ch}, the receiver's feature maps have {channels}"),
+        ));
     }
     Ok(ch)
 }
 
-/// Decodes a full or sparse feature map onto `grid` (which must match the declared size).
-pub fn decode_features(bytes: &[u8], grid: &BevGrid) -> Result<FeatureMap, CodecError> {
+/// Decodes a full or sparse feature map onto `grid` with `channels` per cell (both must match
+/// the declared size: a receiver fuses only maps of its own shape).
+pub fn decode_features(
+    bytes: &[u8],
+    grid: &BevGrid,
+    channels: usize,
+) -> Result<FeatureMap, CodecError> {
     let kind = bytes.get(1).copied().unwrap_or(0);
     if kind == KIND_FULL_FEATURES {
         let mut r = open(bytes, KIND_FULL_FEATURES)?;
-        let ch = read_header(&mut r, grid)?;
+        let ch = read_header(&mut r, grid, channels)?;
         let n = r.expect_items((grid.num_cells() * ch) as u64, 4)?;
         if n != r.remaining() / 4 || r.remaining() % 4 != 0 {
             return Err(CodecError::Trailing(r.remaining() - 4 * n));
@@ -74,7 +85,7 @@ pub fn decode_features(bytes: &[u8], grid: &BevGrid) -> Result<FeatureMap, Codec
         return Ok(m);
     }
     let mut r = open(bytes, KIND_SPARSE_FEATURES)?;
-    let ch = read_header(&mut r, grid)?;
+    let ch = read_header(&mut r, grid, channels)?;
     let count = r.varint()?;
     r.expect_items(count, 1 + 4 * ch)?;
     let mut m = FeatureMap::empty(*grid, ch);

@@ -10,7 +10,7 @@ use slammot_algos::codec;
 use slammot_algos::localization::PoseSource;
 use slammot_algos::perception::fusion::{warp_mask, warp_values};
 use slammot_algos::perception::selection::{Candidate, EgoView, NeighbourView, Payload, Reply};
-use slammot_algos::perception::{BinaryMask, Detection};
+use slammot_algos::perception::{BinaryMask, Detection, NUM_CHANNELS};
 use slammot_algos::OrientedBox;
 
 /// Requests older than this are forgotten [ns].
@@ -237,7 +237,8 @@ impl CooperativePerception {
         }
         let content = match kind {
             MessageKind::Features => Content::Features(
-                codec::decode_features(body, &self.grid()).map_err(|e| e.to_string())?,
+                codec::decode_features(body, &self.grid(), NUM_CHANNELS)
+                    .map_err(|e| e.to_string())?,
             ),
             MessageKind::Boxes => {
                 Content::Boxes(codec::decode_boxes(body).map_err(|e| e.to_string())?)
