@@ -29,6 +29,7 @@
 //! without KISS-ICP's later minimum spacing between the points of a voxel; single-threaded.
 
 use super::deskew::{deskew, twist_of};
+use super::keyframe::Keyframes;
 use super::prediction::{finite_pose, predict};
 use super::registration::{analyse, register, DegeneracyParams, IcpSettings, Solution};
 use super::threshold::AdaptiveThreshold;
@@ -111,7 +112,7 @@ pub struct IcpOdometry {
     map: VoxelMap,
     threshold: AdaptiveThreshold,
     last: Option<Last>,
-    keyframe: Se3,
+    keyframes: Keyframes,
 }
 
 impl IcpOdometry {
@@ -121,7 +122,7 @@ impl IcpOdometry {
             map: VoxelMap::new(p.voxel_m, p.max_points_per_voxel, p.max_range_m),
             threshold: AdaptiveThreshold::new(p.initial_threshold_m, p.min_motion_m, p.max_range_m),
             last: None,
-            keyframe: Se3::IDENTITY,
+            keyframes: Keyframes::new(p.keyframe_distance_m, p.keyframe_yaw_rad),
             params,
         }
     }
@@ -146,21 +147,6 @@ impl IcpOdometry {
         let frame = voxel_downsample(&points, 0.5 * p.voxel_m);
         let source = voxel_downsample(&frame, 1.5 * p.voxel_m);
         (frame, source)
-    }
-
-    fn is_keyframe(&mut self, first: bool, pose: &Se3) -> bool {
-        let p = &self.params;
-        let key = first
-            || super::keyframe::passed(
-                &self.keyframe,
-                pose,
-                p.keyframe_distance_m,
-                p.keyframe_yaw_rad,
-            );
-        if key {
-            self.keyframe = *pose;
-        }
-        key
     }
 }
 
@@ -228,7 +214,7 @@ impl Odometry for IcpOdometry {
         // An interval of zero keeps the twist it had.
         let twist = if dt_s > 0.0 || first { twist } else { self.last.map_or(twist, |l| l.twist) };
         self.last = Some(Last { stamp_ns: cloud.stamp_ns, pose: out.pose, twist });
-        out.keyframe = self.is_keyframe(first, &out.pose);
+        out.keyframe = self.keyframes.update(first, &out.pose);
         out
     }
 

@@ -67,6 +67,7 @@ pub use scan_to_map::{LocalMap, ScanToMapParams};
 pub use scan_to_scan::{associate, PreviousSweep, ScanToScanParams};
 pub use segment::{segment, Label, SegmentParams};
 
+use super::keyframe::Keyframes;
 use super::prediction::{finite_pose, predict};
 use super::registration::{decompose, DegeneracyParams};
 use super::voxel::voxel_downsample;
@@ -138,12 +139,13 @@ pub struct FeatureOdometry {
     pub params: FeatureParams,
     map: LocalMap,
     last: Option<Last>,
-    keyframe: Se3,
+    keyframes: Keyframes,
 }
 
 impl FeatureOdometry {
     pub fn new(params: FeatureParams) -> Self {
-        Self { map: LocalMap::new(params.scan_to_map), last: None, keyframe: Se3::IDENTITY, params }
+        let keyframes = Keyframes::new(params.keyframe_distance_m, params.keyframe_yaw_rad);
+        Self { map: LocalMap::new(params.scan_to_map), last: None, keyframes, params }
     }
 
     /// The local map of keyframes.
@@ -220,21 +222,6 @@ impl FeatureOdometry {
         out.registered = true;
         out
     }
-
-    fn is_keyframe(&mut self, first: bool, pose: &Se3) -> bool {
-        let p = &self.params;
-        let key = first
-            || super::keyframe::passed(
-                &self.keyframe,
-                pose,
-                p.keyframe_distance_m,
-                p.keyframe_yaw_rad,
-            );
-        if key {
-            self.keyframe = *pose;
-        }
-        key
-    }
 }
 
 impl Odometry for FeatureOdometry {
@@ -272,7 +259,7 @@ impl Odometry for FeatureOdometry {
             },
         };
         let mut out = OdometryEstimate { stamp_ns: cloud.stamp_ns, ..matched.estimate };
-        out.keyframe = self.is_keyframe(last.is_none(), &out.pose);
+        out.keyframe = self.keyframes.update(last.is_none(), &out.pose);
         if (matched.seed || (matched.registered && out.keyframe)) && !surfaces.is_empty() {
             self.map.add_keyframe(&out.pose, &edges, &surfaces);
         }
