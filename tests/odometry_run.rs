@@ -71,7 +71,8 @@ fn check_odometry(kind: OdometryKind) -> Result<(), BoxError> {
         let aligned: f64 = f[10].parse()?;
         assert!(ate.is_finite() && aligned <= ate + 1e-9, "{name}: ATE {ate}, aligned {aligned}");
     }
-    // The ego drives about 20 m in the 2 s; its odometry stays within 0.5 m of the truth.
+    // The ego drives about 20 m in the 2 s; its odometry stays within 0.5 m of the truth
+    // (measured with drift on: icp 0.375 m, feature 0.015 m ATE RMSE).
     let m = &out.metrics;
     let ate = must(m, "odom_ate_rmse_m", out.seed);
     assert!(ate < 0.5, "{}: ego ATE RMSE {ate} m", kind.name());

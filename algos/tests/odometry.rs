@@ -210,18 +210,18 @@ fn constant_radius_turn_past_city_blocks() {
     assert!(run.estimates.iter().all(|e| !e.degenerate));
 }
 
-#[test]
-fn flat_ground_alone_is_degenerate_and_follows_the_prior() {
-    // Truth: 10 m/s straight. Prior: 9 m/s turning at 0.1 rad/s. Nothing but the ground.
+/// Over six sweeps of nothing but flat ground (truth: 10 m/s straight; prior: 9 m/s turning at
+/// 0.1 rad/s), every sweep after the first must be flagged degenerate; returns the largest
+/// departures of the estimates: from the prior in x, y [m] and yaw [rad], and from the ground's
+/// z [m] and roll / pitch [rad].
+fn flat_ground_departures(odom: &mut dyn Odometry) -> [f64; 4] {
     let (speed, yaw_rate, sweeps) = (9.0, 0.1, 6);
     let wheel = MotionPrior::Wheel { speed_mps: speed, yaw_rate_radps: yaw_rate };
-    let mut odom = IcpOdometry::new(IcpParams::default());
-    let run = Run::new(&mut odom, &straight(10.0), sweeps, &[], &|_| Some(wheel));
+    let run = Run::new(odom, &straight(10.0), sweeps, &[], &|_| Some(wheel));
     let mut worst = [0.0f64; 4];
     for (k, e) in run.estimates.iter().enumerate().skip(1) {
-        assert!(e.degenerate, "sweep {k} not flagged");
-        let prior = dead_reckoning(speed, yaw_rate, k + 1);
-        let d = prior.between(&e.pose);
+        assert!(e.degenerate, "{}: sweep {k} not flagged", odom.name());
+        let d = dead_reckoning(speed, yaw_rate, k + 1).between(&e.pose);
         let (roll, pitch, _) = e.pose.rotation.euler_angles();
         let got = [
             d.translation_m.xy().norm(),
@@ -233,6 +233,13 @@ fn flat_ground_alone_is_degenerate_and_follows_the_prior() {
             *w = w.max(g);
         }
     }
+    worst
+}
+
+#[test]
+fn flat_ground_alone_is_degenerate_and_follows_the_prior() {
+    // Truth: 10 m/s straight. Prior: 9 m/s turning at 0.1 rad/s. Nothing but the ground.
+    let worst = flat_ground_departures(&mut IcpOdometry::new(IcpParams::default()));
     println!("flat ground: off the prior by {:.2e} m (x, y), {:.2e} rad (yaw); z {:.2e} m, roll / pitch {:.2e} rad", worst[0], worst[1], worst[2], worst[3]);
     // x, y and yaw are the prior's (measured within 3.4e-7 m and 1.6e-9 rad, while prior and
     // truth part by 0.1 m a sweep); z, roll and pitch come from the ground (measured 1.6e-4 m,
@@ -380,27 +387,7 @@ fn feature_constant_radius_turn_past_city_blocks() {
 #[test]
 fn feature_flat_ground_alone_is_degenerate_and_follows_the_prior() {
     // As `flat_ground_alone_is_degenerate_and_follows_the_prior`: truth 10 m/s straight, prior
-    // 9 m/s turning at 0.1 rad/s, nothing but the ground.
-    let (speed, yaw_rate, sweeps) = (9.0, 0.1, 6);
-    let wheel = MotionPrior::Wheel { speed_mps: speed, yaw_rate_radps: yaw_rate };
-    let mut odom = FeatureOdometry::new(feature_params());
-    let run = Run::new(&mut odom, &straight(10.0), sweeps, &[], &|_| Some(wheel));
-    let mut worst = [0.0f64; 4];
-    for (k, e) in run.estimates.iter().enumerate().skip(1) {
-        assert!(e.degenerate, "sweep {k} not flagged");
-        let prior = dead_reckoning(speed, yaw_rate, k + 1);
-        let d = prior.between(&e.pose);
-        let (roll, pitch, _) = e.pose.rotation.euler_angles();
-        let got = [
-            d.translation_m.xy().norm(),
-            yaw(&d).abs(),
-            e.pose.translation_m.z.abs(),
-            roll.abs().max(pitch.abs()),
-        ];
-        for (w, g) in worst.iter_mut().zip(got) {
-            *w = w.max(g);
-        }
-    }
+    let worst = flat_ground_departures(&mut FeatureOdometry::new(feature_params()));
     println!("feature flat ground: off the prior by {:.2e} m (x, y), {:.2e} rad (yaw); z {:.2e} m, roll / pitch {:.2e} rad", worst[0], worst[1], worst[2], worst[3]);
     // x, y and yaw are the prior's (measured within 6.3e-7 m and 3.2e-8 rad); z, roll and pitch
     // come from the ground (measured 2.7e-4 m and 1.1e-4 rad: scan-to-map stops at steps below

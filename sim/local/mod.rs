@@ -22,6 +22,8 @@ mod odometry;
 
 pub use key::{local_key, local_key_of, LOCAL_KEY_HEX, NON_LOCAL_SECTIONS};
 pub use memo::{FrontEndMemo, SweepMemo, SweepProduct, SweepRngs};
+#[cfg(test)]
+pub(crate) use odometry::test_layout;
 pub use odometry::OdometryMemo;
 
 use crate::kernel::RngStreams;
@@ -68,11 +70,6 @@ pub fn lidar_layout(scn: &Scenario) -> Result<LidarLayout, SensorError> {
         range_m: p.range_m,
         mount_height_m: p.mount_height_m,
     })
-}
-
-#[cfg(test)]
-pub(crate) fn odometry_tests_layout() -> LidarLayout {
-    odometry::tests::layout()
 }
 
 impl LocalProducts {

@@ -21,7 +21,6 @@ struct Tracker {
 
 /// One odometry stage per CAV.
 pub struct OdometryMemo {
-    kind: OdometryKind,
     trackers: Vec<Mutex<Tracker>>,
     retain: bool,
 }
@@ -38,11 +37,7 @@ impl OdometryMemo {
                 })
             })
             .collect();
-        Self { kind, trackers, retain }
-    }
-
-    pub fn kind(&self) -> OdometryKind {
-        self.kind
+        Self { trackers, retain }
     }
 
     /// The estimate of CAV `cav`'s sweep `stamp_ns`: the stored one, or the stage run on `cloud`
@@ -89,21 +84,23 @@ impl OdometryMemo {
     }
 }
 
+/// The OPV2V LiDAR layout, for the tests of the odometry's users.
 #[cfg(test)]
-pub(crate) mod tests {
+pub(crate) fn test_layout() -> LidarLayout {
+    LidarLayout {
+        channels: 64,
+        fov_lower_deg: -25.0,
+        fov_upper_deg: 2.0,
+        columns: 1024,
+        range_m: 120.0,
+        mount_height_m: 1.9,
+    }
+}
+
+#[cfg(test)]
+mod tests {
     use super::*;
     use slammot_algos::LidarPoint;
-
-    pub fn layout() -> LidarLayout {
-        LidarLayout {
-            channels: 64,
-            fov_lower_deg: -25.0,
-            fov_upper_deg: 2.0,
-            columns: 1024,
-            range_m: 120.0,
-            mount_height_m: 1.9,
-        }
-    }
 
     /// Points on three walls around the sensor, shifted by `dx_m` (the sensor moved by -dx).
     fn room(stamp_ns: u64, dx_m: f32) -> PointCloud {
@@ -126,8 +123,8 @@ pub(crate) mod tests {
 
     #[test]
     fn a_second_run_gets_the_first_runs_estimates_and_order_is_enforced() {
-        let shared = OdometryMemo::new(OdometryKind::Icp, 1, &layout(), true);
-        let alone = OdometryMemo::new(OdometryKind::Icp, 1, &layout(), false);
+        let shared = OdometryMemo::new(OdometryKind::Icp, 1, &test_layout(), true);
+        let alone = OdometryMemo::new(OdometryKind::Icp, 1, &test_layout(), false);
         let clouds: Vec<PointCloud> =
             (0..4).map(|k| room(k * 100_000_000, -0.5 * k as f32)).collect();
         // The wheels say 5 m/s: 0.5 m a sweep, as the walls move.

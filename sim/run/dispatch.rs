@@ -35,7 +35,7 @@ impl Sim<'_> {
         for e in out.estimates {
             match e {
                 Estimate::Detections(d) => self.evaluate_detections(cav, d),
-                Estimate::Pose(p) => self.odometry_log.record(cav, p.odometry),
+                Estimate::Pose(p) => self.odometry_log.record(cav, *p),
             }
         }
     }

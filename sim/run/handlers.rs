@@ -97,21 +97,23 @@ impl Sim<'_> {
                 RunError::Sensors(format!("sweep of CAV {cav} at {} ns out of order", now.0))
             })?;
         self.sensor_log.lidar(now, cav, &sweep);
-        let base = Pose3::new(start.pose, self.index.ground_z_m());
-        let mount = Pose3::new(Pose2::IDENTITY, lp.mount_height_m);
-        let nominal = Se3::from_pose3(&base) * Se3::from_pose3(&mount);
-        let event = SweepEvent {
-            t: now,
-            cav,
-            name: &self.cavs[cav].name,
-            base,
-            mount,
-            sensor_truth: (self.local.true_sensor_frame(cav, now, lp.mount_height_m))
-                .map_or(nominal, |f| f.to_se3()),
-            cloud: &sweep.cloud,
-        };
-        for sink in &mut self.sinks {
-            sink.sweep(&event)?;
+        if !self.sinks.is_empty() {
+            let base = Pose3::new(start.pose, self.index.ground_z_m());
+            let mount = Pose3::new(Pose2::IDENTITY, lp.mount_height_m);
+            let nominal = Se3::from_pose3(&base) * Se3::from_pose3(&mount);
+            let event = SweepEvent {
+                t: now,
+                cav,
+                name: &self.cavs[cav].name,
+                base,
+                mount,
+                sensor_truth: (self.local.true_sensor_frame(cav, now, lp.mount_height_m))
+                    .map_or(nominal, |f| f.to_se3()),
+                cloud: &sweep.cloud,
+            };
+            for sink in &mut self.sinks {
+                sink.sweep(&event)?;
+            }
         }
         let sweep_end = now + self.lidar.sweep_duration();
         if self.scn.messages.raw_sharing {

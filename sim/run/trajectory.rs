@@ -123,13 +123,19 @@ fn cell(v: Option<f64>) -> String {
 }
 
 impl TrajectoryErrors {
-    /// The named values of the metrics (`odom_` + name), `None` where undefined.
-    fn named(&self) -> [(&'static str, Option<f64>); 13] {
+    /// The counts (`odom_` + name): summed over egos.
+    fn counts(&self) -> [(&'static str, i64); 3] {
+        [
+            ("sweeps", self.sweeps as i64),
+            ("keyframes", self.keyframes as i64),
+            ("degenerate_sweeps", self.degenerate as i64),
+        ]
+    }
+
+    /// The errors (`odom_` + name), `None` where undefined: averaged over egos.
+    fn errors(&self) -> [(&'static str, Option<f64>); 10] {
         let at = |v: Option<[f64; 2]>, i: usize| v.map(|a| a[i]);
         [
-            ("sweeps", Some(self.sweeps as f64)),
-            ("keyframes", Some(self.keyframes as f64)),
-            ("degenerate_sweeps", Some(self.degenerate as f64)),
             ("ate_mean_m", at(self.ate, 0)),
             ("ate_rmse_m", at(self.ate, 1)),
             ("ate_se2_mean_m", at(self.ate_se2, 0)),
@@ -160,31 +166,23 @@ impl Sim<'_> {
             .filter(|&c| self.stacks[c].is_ego() && errors[c].sweeps > 0)
             .map(|c| &errors[c])
             .collect();
-        let names = TrajectoryErrors::default().named().map(|(n, _)| n);
-        for (k, name) in names.iter().enumerate() {
-            let values: Vec<f64> = egos.iter().filter_map(|e| e.named()[k].1).collect();
-            let counted = k < 3;
-            let v = if counted {
-                values.iter().sum::<f64>()
-            } else if values.len() == egos.len() && !values.is_empty() {
-                values.iter().sum::<f64>() / values.len() as f64
-            } else {
-                f64::NAN
-            };
-            if counted {
-                m.insert(format!("odom_{name}"), v as i64);
-            } else {
-                m.insert(format!("odom_{name}"), v);
-            }
+        for (k, (name, _)) in TrajectoryErrors::default().counts().iter().enumerate() {
+            let sum: i64 = egos.iter().map(|e| e.counts()[k].1).sum();
+            m.insert(format!("odom_{name}"), sum);
+        }
+        for (k, (name, _)) in TrajectoryErrors::default().errors().iter().enumerate() {
+            let values: Vec<f64> = egos.iter().filter_map(|e| e.errors()[k].1).collect();
+            let complete = values.len() == egos.len() && !values.is_empty();
+            let mean = values.iter().sum::<f64>() / values.len().max(1) as f64;
+            m.insert(format!("odom_{name}"), if complete { mean } else { f64::NAN });
         }
         for (c, e) in errors.iter().enumerate() {
-            let name = &self.cavs[c].name;
-            for (k, (metric, v)) in e.named().into_iter().enumerate() {
-                if k < 3 {
-                    m.insert(format!("odom_{name}_{metric}"), v.unwrap_or(0.0) as i64);
-                } else if matches!(metric, "ate_mean_m" | "ate_rmse_m") {
-                    m.insert(format!("odom_{name}_{metric}"), v.unwrap_or(f64::NAN));
-                }
+            let cav = &self.cavs[c].name;
+            for (metric, v) in e.counts() {
+                m.insert(format!("odom_{cav}_{metric}"), v);
+            }
+            for (metric, v) in e.errors().into_iter().take(2) {
+                m.insert(format!("odom_{cav}_{metric}"), v.unwrap_or(f64::NAN));
             }
         }
     }
@@ -196,7 +194,7 @@ impl Sim<'_> {
         }
         let mut s = format!("{ODOMETRY_CSV_HEADER}\n");
         for (c, e) in self.odometry_errors().iter().enumerate() {
-            let values: Vec<String> = e.named()[3..].iter().map(|(_, v)| cell(*v)).collect();
+            let values: Vec<String> = e.errors().iter().map(|(_, v)| cell(*v)).collect();
             s.push_str(&format!(
                 "{c},{},{},{},{},{},{:.6},{}\n",
                 self.cavs[c].name,

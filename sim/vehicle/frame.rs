@@ -15,7 +15,7 @@
 //!  on_timer(Fuse)     coop: fuse and decode -> detections estimate
 //! ```
 
-use super::io::{Estimate, PoseEstimate, SensorInput, StackOutput, Timer};
+use super::io::{Estimate, SensorInput, StackOutput, Timer};
 use super::perception::state::Frame;
 use super::perception::Exchange;
 use super::VehicleStack;
@@ -66,12 +66,7 @@ impl VehicleStack {
                     .map(|o| o.take(stamp_ns))
                     .unwrap_or_default()
                     .into_iter()
-                    .map(|odometry| {
-                        Estimate::Pose(Box::new(PoseEstimate {
-                            stamp_ns: odometry.stamp_ns,
-                            odometry,
-                        }))
-                    })
+                    .map(|odometry| Estimate::Pose(Box::new(odometry)))
                     .collect(),
                 ..StackOutput::default()
             },

@@ -82,20 +82,13 @@ pub struct DetectionEstimate {
     pub cloud: Arc<PointCloud>,
 }
 
-/// The odometry's pose of one sweep of the CAV, in its own map frame (the sensor frame of its
-/// first sweep).
-#[derive(Debug, Clone, Copy)]
-pub struct PoseEstimate {
-    pub stamp_ns: u64,
-    pub odometry: OdometryEstimate,
-}
-
 /// What the stack estimates, for evaluation (detections and the own pose; tracks to come).
 #[derive(Debug, Clone)]
 pub enum Estimate {
     Detections(DetectionEstimate),
-    /// Boxed: an estimate with its 6x6 covariance is four times a detection estimate.
-    Pose(Box<PoseEstimate>),
+    /// The odometry's pose of one sweep, in the CAV's own map frame (the sensor frame of its
+    /// first sweep). Boxed: with its 6x6 covariance it is four times a detection estimate.
+    Pose(Box<OdometryEstimate>),
 }
 
 /// Everything one call into a stack produced, in the order it was produced.

@@ -26,10 +26,7 @@ pub mod odometry;
 pub mod perception;
 
 pub use build::{build_stacks, detector, CavSpec};
-pub use io::{
-    DetectionEstimate, Estimate, Outgoing, PoseEstimate, SensorInput, StackOutput, SweepInput,
-    Timer,
-};
+pub use io::{DetectionEstimate, Estimate, Outgoing, SensorInput, StackOutput, SweepInput, Timer};
 
 use local::LocalStages;
 use perception::CooperativePerception;

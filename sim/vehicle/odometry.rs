@@ -14,9 +14,9 @@ use std::sync::Arc;
 pub const FIRST_PRIOR_WINDOW_NS: u64 = 100_000_000;
 
 pub struct LocalOdometry {
-    pub cav: u32,
-    pub memo: Arc<OdometryMemo>,
-    pub prior_source: MotionPriorSource,
+    cav: u32,
+    memo: Arc<OdometryMemo>,
+    prior_source: MotionPriorSource,
     /// Wheel / IMU samples not yet used, in time order.
     wheel: Vec<WheelOdometrySample>,
     /// Stamp of the last sweep processed [ns].
@@ -98,7 +98,7 @@ mod tests {
     }
 
     fn stage(prior: MotionPriorSource) -> LocalOdometry {
-        let layout = crate::local::odometry_tests_layout();
+        let layout = crate::local::test_layout();
         LocalOdometry::new(
             0,
             Arc::new(OdometryMemo::new(OdometryKind::Icp, 1, &layout, false)),

@@ -159,6 +159,14 @@ fn solve_step(
     (pose, iterations, count)
 }
 
+/// The previous sweep's point nearest to `q` (within `max_d2`) and its ring.
+fn nearest_point(trees: &RingTrees, q: &Vector3<f64>, max_d2: f64) -> Option<(Vector3<f64>, i64)> {
+    let mut near = Vec::with_capacity(1);
+    trees.all.nearest(q, 1, max_d2, &mut near);
+    let &(j_idx, _) = near.first()?;
+    Some((trees.all.points[j_idx], i64::from(trees.rings[j_idx])))
+}
+
 /// The plane of the previous sweep's ground points at `q`: `(a point on it, unit normal)`.
 fn plane_of(
     trees: &RingTrees,
@@ -166,11 +174,7 @@ fn plane_of(
     window: i64,
     max_d2: f64,
 ) -> Option<(Vector3<f64>, Vector3<f64>)> {
-    let mut near = Vec::with_capacity(1);
-    trees.all.nearest(q, 1, max_d2, &mut near);
-    let &(j_idx, _) = near.first()?;
-    let j = trees.all.points[j_idx];
-    let ring = i64::from(trees.rings[j_idx]);
+    let (j, ring) = nearest_point(trees, q, max_d2)?;
     let l = trees.nearest_in_ring(ring, q, max_d2, Some(&j))?;
     let m = nearest_in_rings(trees, ring, window, q, max_d2)?;
     let n = (l - j).cross(&(m - j));
@@ -185,11 +189,8 @@ fn line_of(
     window: i64,
     max_d2: f64,
 ) -> Option<(Vector3<f64>, Vector3<f64>)> {
-    let mut near = Vec::with_capacity(1);
-    trees.all.nearest(q, 1, max_d2, &mut near);
-    let &(j_idx, _) = near.first()?;
-    let j = trees.all.points[j_idx];
-    let l = nearest_in_rings(trees, i64::from(trees.rings[j_idx]), window, q, max_d2)?;
+    let (j, ring) = nearest_point(trees, q, max_d2)?;
+    let l = nearest_in_rings(trees, ring, window, q, max_d2)?;
     let d = l - j;
     let norm = d.norm();
     (norm > 1e-6).then(|| (j, d / norm))
