@@ -8,7 +8,10 @@ use slammot::sensors::{
     StaticIndex, SweepContext, WheelOdometry, WheelOdometryParams,
 };
 use slammot::world::scene::{DynamicBox, PointLabel, Shape, StaticKind, StaticObject, StaticScene};
-use slammot_algos::{Box3, LidarPoint, OrientedBox, Pose2, Pose3};
+use slammot_algos::{Box3, LidarPoint, Pose2, Pose3};
+
+mod common;
+use common::scene::{car, scene};
 
 const SENSOR_Z: f64 = 1.9;
 
@@ -81,19 +84,6 @@ fn building(id: u32, x0: f64, y0: f64, x1: f64, y1: f64, height_m: f64, refl: f6
         },
         reflectivity: refl,
     }
-}
-
-fn car(id: u32, x: f64, y: f64) -> DynamicBox {
-    DynamicBox {
-        vehicle_id: id,
-        box3: Box3 { bev: OrientedBox::new(x, y, 0.3, 3.9, 1.6), z_min_m: 0.0, height_m: 1.56 },
-        reflectivity: 0.6,
-    }
-}
-
-fn scene(objects: Vec<StaticObject>) -> StaticIndex {
-    let s = StaticScene { ground_z_m: 0.0, ground_reflectivity: 0.2, objects };
-    StaticIndex::new(&s).unwrap_or_else(|e| panic!("scene: {e}"))
 }
 
 fn lidar(noise_m: f64, dropout: f64) -> Lidar {

@@ -27,3 +27,8 @@ pub(crate) fn check(
         Err(SensorError::InvalidParam { name, value, expected })
     }
 }
+
+/// `value` must be a finite rate above zero [Hz].
+pub(crate) fn check_rate(name: &'static str, value: f64) -> Result<(), SensorError> {
+    check(value.is_finite() && value > 0.0, name, value, "a positive rate [Hz]")
+}

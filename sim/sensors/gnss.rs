@@ -7,7 +7,7 @@
 //! outages, no height.
 
 use crate::kernel::{SimDuration, SimTime};
-use crate::sensors::error::check;
+use crate::sensors::error::{check, check_rate};
 use crate::sensors::{GnssParams, SensorError, StaticIndex};
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -31,12 +31,7 @@ pub struct Gnss {
 impl Gnss {
     pub fn new(params: GnssParams) -> Result<Gnss, SensorError> {
         let p = &params;
-        check(
-            p.rate_hz.is_finite() && p.rate_hz > 0.0,
-            "rate_hz",
-            p.rate_hz,
-            "a positive rate [Hz]",
-        )?;
+        check_rate("rate_hz", p.rate_hz)?;
         check(p.sigma_m.is_finite() && p.sigma_m >= 0.0, "sigma_m", p.sigma_m, "sigma >= 0 [m]")?;
         check(
             p.degraded_factor.is_finite() && p.degraded_factor >= 1.0,

@@ -6,7 +6,7 @@
 //! error, no slip.
 
 use crate::kernel::{SimDuration, SimTime};
-use crate::sensors::error::check;
+use crate::sensors::error::{check, check_rate};
 use crate::sensors::{SensorError, WheelOdometryParams};
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -46,12 +46,7 @@ impl WheelOdometry {
         rng: &mut R,
     ) -> Result<WheelOdometry, SensorError> {
         let p = &params;
-        check(
-            p.rate_hz.is_finite() && p.rate_hz > 0.0,
-            "rate_hz",
-            p.rate_hz,
-            "a positive rate [Hz]",
-        )?;
+        check_rate("rate_hz", p.rate_hz)?;
         let nonneg = |v: f64| v.is_finite() && v >= 0.0;
         check(
             nonneg(p.speed_noise_frac),

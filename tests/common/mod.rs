@@ -11,6 +11,8 @@
 //! Each test binary uses a subset of these helpers.
 #![allow(dead_code)]
 
+pub mod scene;
+
 use slammot::run::{run, RunOptions};
 use slammot::scenario::{parse_scenario_with_overrides, Scenario};
 use slammot::sweep::{MetricValue, Metrics};

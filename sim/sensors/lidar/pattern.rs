@@ -7,7 +7,7 @@
 //! the sweep start. Firing the channels of a column at the same instant is a simplification
 //! (real sensors stagger them by a few microseconds).
 
-use crate::sensors::error::check;
+use crate::sensors::error::{check, check_rate};
 use crate::sensors::{LidarParams, SensorError};
 use std::f64::consts::TAU;
 
@@ -84,12 +84,7 @@ fn validate(p: &LidarParams) -> Result<(), SensorError> {
         "at most fov_upper_deg",
     )?;
     check(p.range_m.is_finite() && p.range_m > 0.0, "range_m", p.range_m, "a positive range")?;
-    check(
-        p.rotation_hz.is_finite() && p.rotation_hz > 0.0,
-        "rotation_hz",
-        p.rotation_hz,
-        "a positive rate [Hz]",
-    )?;
+    check_rate("rotation_hz", p.rotation_hz)?;
     check(
         p.points_per_second.is_finite() && p.points_per_second > 0.0,
         "points_per_second",
