@@ -8,11 +8,12 @@
 //!  odometry        single-vehicle LiDAR odometry: the pose of each sweep in the CAV's map
 //!      |           frame, keyframes, degeneracy                                  (this module)
 //!      v
-//!  bev             keyframe BEV images of the local map                              (later)
+//!  bev             BEV intensity images of the local map around a keyframe   (this module)
 //!  descriptors     place-recognition descriptors of the BEV images                   (later)
 //!  features        local features for matching two vehicles' keyframes               (later)
 //!  relative_pose   the relative pose between two vehicles' keyframes                 (later)
 //!  backend         the pose graph over own odometry and inter-vehicle constraints   (later)
 //! ```
 
+pub mod bev;
 pub mod odometry;
