@@ -91,7 +91,10 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("codec_request_map_encode_decode", |b| {
         b.iter(|| {
-            codec::decode_quantized(&codec::encode_quantized(grid.rows(), grid.cols(), &conf))
+            codec::decode_quantized(
+                &codec::encode_quantized(grid.rows(), grid.cols(), &conf),
+                &grid,
+            )
         })
     });
     g.bench_function("codec_points_encode_decode", |b| {

@@ -153,7 +153,7 @@ fn run_policy(
     let grid = c.ego.features.grid;
     let mut bytes = 0;
     let request_msg = codec::encode_quantized(grid.rows(), grid.cols(), &c.ego.request);
-    let (_, _, request) = codec::decode_quantized(&request_msg).unwrap_or_default();
+    let (_, _, request) = codec::decode_quantized(&request_msg, &grid).unwrap_or_default();
     if policy.sends_request_map() {
         bytes += request_msg.len();
     }
@@ -178,7 +178,7 @@ fn run_policy(
             slammot_algos::perception::selection::Reply::DynamicMask(m) => {
                 let msg = codec::encode_mask(&m);
                 bytes += msg.len();
-                let m = codec::decode_mask(&msg).unwrap_or(m);
+                let m = codec::decode_mask(&msg, &grid).unwrap_or(m);
                 slammot_algos::perception::selection::Reply::DynamicMask(warp_mask(
                     &grid, &m, &grid, pose,
                 ))
@@ -354,20 +354,34 @@ fn sample_messages() -> Vec<Vec<u8>> {
 fn codec_round_trips() {
     let c = coop_scene(5);
     let grid = c.ego.features.grid;
-    assert_eq!(codec::decode_mask(&codec::encode_mask(&c.a.dynamic)), Ok(c.a.dynamic.clone()));
+    assert_eq!(
+        codec::decode_mask(&codec::encode_mask(&c.a.dynamic), &grid),
+        Ok(c.a.dynamic.clone())
+    );
     let dense = slammot_algos::perception::BinaryMask {
         rows: 4,
         cols: 5,
         cells: (0..20).map(|i| i % 3 == 0).collect(),
     };
-    assert_eq!(codec::decode_mask(&codec::encode_mask(&dense)), Ok(dense));
-    let (rows, cols, q) = codec::decode_quantized(&codec::encode_quantized(
-        grid.rows(),
-        grid.cols(),
-        &c.ego.confidence,
-    ))
+    let small = BevGrid { cell_m: 1.0, x_min_m: 0.0, x_max_m: 5.0, y_min_m: 0.0, y_max_m: 4.0 };
+    assert_eq!(codec::decode_mask(&codec::encode_mask(&dense), &small), Ok(dense.clone()));
+    assert!(
+        codec::decode_mask(&codec::encode_mask(&dense), &grid).is_err(),
+        "a mask of another grid is refused"
+    );
+    let (rows, cols, q) = codec::decode_quantized(
+        &codec::encode_quantized(grid.rows(), grid.cols(), &c.ego.confidence),
+        &grid,
+    )
     .unwrap_or_default();
     assert_eq!((rows, cols), (grid.rows(), grid.cols()));
+    // 8192 x 8192 cells of background in a few bytes: refused before any allocation.
+    let mut huge = vec![codec::FORMAT_VERSION, 2];
+    huge.extend_from_slice(&8192u32.to_le_bytes());
+    huge.extend_from_slice(&8192u32.to_le_bytes());
+    huge.extend_from_slice(&[1, 0, 0]); // sparse, background 0, no other cell
+    let e = codec::decode_quantized(&huge, &grid).expect_err("another grid");
+    assert!(e.to_string().contains("receiver's grid"), "{e}");
     assert!(q.iter().zip(&c.ego.confidence).all(|(a, b)| (a - b).abs() <= 0.5 / 255.0 + 1e-6));
     let full = codec::encode_full_features(&c.a.features);
     assert_eq!(full.len(), 2 + 10 + grid.num_cells() * slammot_algos::perception::NUM_CHANNELS * 4);
@@ -427,8 +441,8 @@ fn decoders_never_panic_on_garbage() {
     let grid = BevGrid::square_51_2m();
     let decode_all = |b: &[u8]| {
         [
-            codec::decode_mask(b).is_ok(),
-            codec::decode_quantized(b).is_ok(),
+            codec::decode_mask(b, &grid).is_ok(),
+            codec::decode_quantized(b, &grid).is_ok(),
             codec::decode_features(b, &grid, NUM_CHANNELS).is_ok(),
             codec::decode_boxes(b).is_ok(),
             codec::decode_points(b).is_ok(),

@@ -1,7 +1,7 @@
 //! The validated scenario sections that belong to the stages rather than to the world:
-//! `[channel]`, `[messages]`, `[perception]`, `[output]`, `[slam]` and `[tracking]`. The scenario loader validates them
-//! (so `slammot validate` reports their problems with file, line and key); the run, the stack
-//! and the CLI read them.
+//! `[channel]`, `[messages]`, `[perception]`, `[output]`, `[slam]`, `[cslam]` and
+//! `[tracking]`. The scenario loader validates them (so `slammot validate` reports their
+//! problems with file, line and key); the run, the stack and the CLI read them.
 //!
 //! ```text
 //!  scenario TOML table --from_section--> typed section (deny_unknown_fields, defaults)
@@ -9,12 +9,14 @@
 //! ```
 
 pub mod channel;
+pub mod cslam;
 pub mod messages;
 pub mod output;
 pub mod perception;
 pub mod section;
 pub mod stages;
 
+pub use cslam::CslamConfig;
 pub use messages::MessagesConfig;
 pub use output::{OutputConfig, PlotSpec};
 pub use perception::PerceptionConfig;

@@ -28,12 +28,16 @@ pub enum MessageKind {
     DescriptorQuery = 7,
     /// Place-recognition match score reply.
     DescriptorReply = 8,
-    /// Local features of a matched frame (relative pose).
+    /// Local features of a matched frame and its pose (relative pose).
     LocalFeatures = 9,
+    /// A request for a keyframe's local features or cloud (cooperative SLAM).
+    FeatureRequest = 10,
+    /// A whole keyframe cloud and its pose (the `all-raw` cooperative SLAM baseline).
+    KeyframeCloud = 11,
 }
 
 impl MessageKind {
-    pub const ALL: [MessageKind; 9] = [
+    pub const ALL: [MessageKind; 11] = [
         MessageKind::Beacon,
         MessageKind::RawCloud,
         MessageKind::PerceptionRequest,
@@ -43,6 +47,8 @@ impl MessageKind {
         MessageKind::DescriptorQuery,
         MessageKind::DescriptorReply,
         MessageKind::LocalFeatures,
+        MessageKind::FeatureRequest,
+        MessageKind::KeyframeCloud,
     ];
 
     pub fn from_u8(v: u8) -> Option<MessageKind> {
@@ -55,7 +61,10 @@ impl MessageKind {
         use slammot_channel::AccessCategory;
         match self {
             MessageKind::Beacon => AccessCategory::Video,
-            MessageKind::RawCloud | MessageKind::Features => AccessCategory::BestEffort,
+            MessageKind::RawCloud
+            | MessageKind::Features
+            | MessageKind::LocalFeatures
+            | MessageKind::KeyframeCloud => AccessCategory::BestEffort,
             _ => AccessCategory::Voice,
         }
     }
@@ -72,6 +81,8 @@ impl MessageKind {
             MessageKind::DescriptorQuery => "descriptor_query",
             MessageKind::DescriptorReply => "descriptor_reply",
             MessageKind::LocalFeatures => "local_features",
+            MessageKind::FeatureRequest => "feature_request",
+            MessageKind::KeyframeCloud => "keyframe_cloud",
         }
     }
 }

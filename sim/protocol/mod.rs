@@ -14,7 +14,8 @@
 //! ```
 //!
 //! Message kinds are declared once, in [`MessageKind`], with their name and radio access
-//! category; the perception payloads (common prefix and bodies) are in [`perception`].
+//! category; the perception payloads (common prefix and bodies) are in [`perception`], the
+//! cooperative SLAM ones in [`slam`].
 //!
 //! The size a message occupies on the channel is the length of this encoding, never a guess.
 //! Decoding checks magic, version, lengths and the checksum, so a corrupted delivery is
@@ -24,6 +25,7 @@ mod beacon;
 mod crc32;
 mod envelope;
 pub mod perception;
+pub mod slam;
 
 pub use beacon::{Beacon, BEACON_PATH_POINTS};
 pub use crc32::crc32;

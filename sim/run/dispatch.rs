@@ -36,6 +36,7 @@ impl Sim<'_> {
             match e {
                 Estimate::Detections(d) => self.evaluate_detections(cav, d),
                 Estimate::Pose(p) => self.odometry_log.record(cav, *p),
+                Estimate::CooperativePose(p) => self.cslam_log.record(cav, *p),
             }
         }
     }

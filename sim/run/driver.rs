@@ -187,6 +187,8 @@ pub(super) struct Sim<'a> {
     pub sensor_log: SensorLog,
     /// The CAVs' odometry estimates (judged in `trajectory.rs`).
     pub odometry_log: OdometryLog,
+    /// The cooperative SLAM back end's pose estimates (same frames as the odometry's).
+    pub cslam_log: OdometryLog,
     /// Recording and scan exports (see [`super::sinks`]).
     pub sinks: Vec<Box<dyn Sink>>,
     pub end: SimTime,
@@ -265,6 +267,7 @@ impl<'a> Sim<'a> {
             outcomes: Outcomes::default(),
             sensor_log: SensorLog::default(),
             odometry_log: OdometryLog::default(),
+            cslam_log: OdometryLog::default(),
             sinks,
             end: SimTime::ZERO + SimDuration::from_secs_f64(scn.scenario.duration_s),
             failure: None,

@@ -4,6 +4,7 @@
 //! (KITTI `.bin` scans are written as the run goes, by the `KittiScans` sink).
 
 use super::driver::{RunError, Sim};
+use super::trajectory::PoseLog;
 use slammot_algos::Pose2;
 use slammot_reports::export::{
     write_detection_csv, write_ground_truth_csv, write_tum, write_tum_se3, DetectionRow,
@@ -52,11 +53,13 @@ impl Sim<'_> {
             let gnss: Vec<StampedPose> =
                 self.sensor_log.gnss_fixes.get(c).cloned().unwrap_or_default();
             let odometry = self.cav_trajectory(c);
+            let cslam = self.trajectory_of(PoseLog::Cooperative, c);
             // Ground truth at the ground-truth instants and at every estimate's own stamp, so
             // that evo associates each estimate with its exact truth.
             let mut times: Vec<u64> = self.tallies.ground_truth_times.iter().map(|t| t.0).collect();
             times.extend(gnss.iter().map(|p| p.t_ns));
             times.extend(odometry.estimate.iter().map(|(t, _)| *t));
+            times.extend(cslam.estimate.iter().map(|(t, _)| *t));
             times.sort_unstable();
             times.dedup();
             let gt: Vec<StampedPose> = times
@@ -67,11 +70,13 @@ impl Sim<'_> {
                 let p = tum.join(format!("{}_{suffix}.txt", cav.name));
                 write_with(&p, |b| write_tum(b, &poses).map_err(|e| e.to_string()))?;
             }
-            if !self.odometry_log.of(c).is_empty() {
-                let p = tum.join(format!("{}_odom.txt", cav.name));
-                write_with(&p, |b| {
-                    write_tum_se3(b, &odometry.estimate).map_err(|e| e.to_string())
-                })?;
+            for (log, traj) in [(PoseLog::Odometry, &odometry), (PoseLog::Cooperative, &cslam)] {
+                if !self.pose_log(log).of(c).is_empty() {
+                    let p = tum.join(format!("{}_{}.txt", cav.name, log.prefix()));
+                    write_with(&p, |b| {
+                        write_tum_se3(b, &traj.estimate).map_err(|e| e.to_string())
+                    })?;
+                }
             }
         }
         Ok(())

@@ -2,6 +2,7 @@
 
 use super::driver::{RunError, Sim};
 use super::files::write_file_at;
+use super::trajectory::PoseLog;
 use crate::protocol::MessageKind;
 use crate::sweep::Metrics;
 use std::io::Write;
@@ -87,8 +88,12 @@ impl Sim<'_> {
             .map_err(|err| RunError::Io { path: dir.join("channel_overall.csv"), err })?;
         write_file(dir, "channel_overall.csv", &overall)?;
         write_file(dir, "metrics.csv", metrics_csv(metrics).as_bytes())?;
-        if let Some(csv) = self.odometry_csv() {
-            write_file(dir, "odometry.csv", csv.as_bytes())?;
+        for (log, file) in
+            [(PoseLog::Odometry, "odometry.csv"), (PoseLog::Cooperative, "cslam.csv")]
+        {
+            if let Some(csv) = self.trajectory_csv(log) {
+                write_file(dir, file, csv.as_bytes())?;
+            }
         }
         self.write_exports(dir)?;
         if self.scn.output.run_plots {

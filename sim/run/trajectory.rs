@@ -93,7 +93,13 @@ impl Sim<'_> {
     /// CAV `cav`'s odometry anchored at its first sweep's true pose, with the ground truth at
     /// every estimate's stamp (estimates whose stamp has no truth are left out).
     pub fn cav_trajectory(&self, cav: usize) -> CavTrajectory {
-        let log = self.odometry_log.of(cav);
+        self.trajectory_of(PoseLog::Odometry, cav)
+    }
+
+    /// CAV `cav`'s poses of `log` anchored at its first sweep's true pose (the map frame of
+    /// both logs), with the ground truth at every estimate's stamp.
+    pub fn trajectory_of(&self, log: PoseLog, cav: usize) -> CavTrajectory {
+        let log = self.pose_log(log).of(cav);
         let mut out = CavTrajectory::default();
         let Some(first) = log.first().and_then(|e| self.true_pose(cav, e.stamp_ns)) else {
             return out;
@@ -113,7 +119,7 @@ impl Sim<'_> {
     }
 }
 
-/// `odometry.csv`'s header: one row per CAV.
+/// `odometry.csv`'s (and `cslam.csv`'s) header: one row per CAV.
 pub const ODOMETRY_CSV_HEADER: &str = "cav,name,ego,sweeps,keyframes,degenerate_sweeps,path_m,\
 ate_mean_m,ate_rmse_m,ate_se2_mean_m,ate_se2_rmse_m,rpe_10m_trans_mean_m,rpe_10m_trans_rmse_m,\
 rpe_10m_pct,rpe_1s_trans_rmse_m,rpe_1s_yaw_rmse_rad,final_drift_pct";
@@ -150,50 +156,85 @@ impl TrajectoryErrors {
     }
 }
 
+/// The two pose logs of a run, both in each CAV's own map frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PoseLog {
+    /// The single-vehicle odometry (metrics `odom_*`, `odometry.csv`, `tum/<cav>_odom.txt`).
+    Odometry,
+    /// The cooperative SLAM back end's online estimate (metrics `cslam_*`, `cslam.csv`,
+    /// `tum/<cav>_cslam.txt`).
+    Cooperative,
+}
+
+impl PoseLog {
+    /// Prefix of its metric names and name of its files.
+    pub fn prefix(self) -> &'static str {
+        match self {
+            PoseLog::Odometry => "odom",
+            PoseLog::Cooperative => "cslam",
+        }
+    }
+}
+
 impl Sim<'_> {
-    fn odometry_errors(&self) -> Vec<TrajectoryErrors> {
-        (0..self.cavs.len()).map(|c| self.cav_trajectory(c).errors()).collect()
+    pub fn pose_log(&self, log: PoseLog) -> &super::tallies::OdometryLog {
+        match log {
+            PoseLog::Odometry => &self.odometry_log,
+            PoseLog::Cooperative => &self.cslam_log,
+        }
     }
 
-    /// Odometry metrics: `odom_<metric>` the mean over the egos that have estimates (counts
-    /// summed), `odom_<cav>_<metric>` per CAV for ATE and the counts. Nothing without odometry.
+    fn trajectory_errors(&self, log: PoseLog) -> Vec<TrajectoryErrors> {
+        (0..self.cavs.len()).map(|c| self.trajectory_of(log, c).errors()).collect()
+    }
+
+    /// Odometry and cooperative SLAM metrics.
     pub fn odometry_metrics(&self, m: &mut crate::sweep::Metrics) {
-        if self.odometry_log.is_empty() {
+        self.pose_metrics(PoseLog::Odometry, m);
+        self.pose_metrics(PoseLog::Cooperative, m);
+    }
+
+    /// Metrics of `log`: `<prefix>_<metric>` the mean over the egos that have estimates (counts
+    /// summed), `<prefix>_<cav>_<metric>` per CAV for ATE and the counts. Nothing when the log
+    /// is empty.
+    fn pose_metrics(&self, log: PoseLog, m: &mut crate::sweep::Metrics) {
+        if self.pose_log(log).is_empty() {
             return;
         }
-        let errors = self.odometry_errors();
+        let pre = log.prefix();
+        let errors = self.trajectory_errors(log);
         let egos: Vec<&TrajectoryErrors> = (0..self.cavs.len())
             .filter(|&c| self.stacks[c].is_ego() && errors[c].sweeps > 0)
             .map(|c| &errors[c])
             .collect();
         for (k, (name, _)) in TrajectoryErrors::default().counts().iter().enumerate() {
             let sum: i64 = egos.iter().map(|e| e.counts()[k].1).sum();
-            m.insert(format!("odom_{name}"), sum);
+            m.insert(format!("{pre}_{name}"), sum);
         }
         for (k, (name, _)) in TrajectoryErrors::default().errors().iter().enumerate() {
             let values: Vec<f64> = egos.iter().filter_map(|e| e.errors()[k].1).collect();
             let complete = values.len() == egos.len() && !values.is_empty();
             let mean = values.iter().sum::<f64>() / values.len().max(1) as f64;
-            m.insert(format!("odom_{name}"), if complete { mean } else { f64::NAN });
+            m.insert(format!("{pre}_{name}"), if complete { mean } else { f64::NAN });
         }
         for (c, e) in errors.iter().enumerate() {
             let cav = &self.cavs[c].name;
             for (metric, v) in e.counts() {
-                m.insert(format!("odom_{cav}_{metric}"), v);
+                m.insert(format!("{pre}_{cav}_{metric}"), v);
             }
             for (metric, v) in e.errors().into_iter().take(2) {
-                m.insert(format!("odom_{cav}_{metric}"), v.unwrap_or(f64::NAN));
+                m.insert(format!("{pre}_{cav}_{metric}"), v.unwrap_or(f64::NAN));
             }
         }
     }
 
-    /// `odometry.csv`, one row per CAV; `None` without odometry.
-    pub fn odometry_csv(&self) -> Option<String> {
-        if self.odometry_log.is_empty() {
+    /// `odometry.csv` (or `cslam.csv`), one row per CAV; `None` when the log is empty.
+    pub fn trajectory_csv(&self, log: PoseLog) -> Option<String> {
+        if self.pose_log(log).is_empty() {
             return None;
         }
         let mut s = format!("{ODOMETRY_CSV_HEADER}\n");
-        for (c, e) in self.odometry_errors().iter().enumerate() {
+        for (c, e) in self.trajectory_errors(log).iter().enumerate() {
             let values: Vec<String> = e.errors().iter().map(|(_, v)| cell(*v)).collect();
             s.push_str(&format!(
                 "{c},{},{},{},{},{},{:.6},{}\n",

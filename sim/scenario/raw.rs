@@ -17,6 +17,7 @@ pub struct RawScenario {
     pub messages: toml::Table,
     pub perception: toml::Table,
     pub slam: toml::Table,
+    pub cslam: toml::Table,
     pub tracking: toml::Table,
     pub sweep: toml::Table,
     pub output: toml::Table,

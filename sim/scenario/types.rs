@@ -22,8 +22,11 @@ pub struct Scenario {
     pub perception: crate::config::PerceptionConfig,
     /// `[output]`: plots of sweeps.
     pub output: crate::config::OutputConfig,
-    /// `[slam]` and `[tracking]`: the stages to come (no keys yet).
+    /// `[slam]`: the local SLAM stages (odometry, place recognition front end).
     pub slam: crate::config::SlamConfig,
+    /// `[cslam]`: cooperative SLAM on the ego side (policy, exchange, back end noise).
+    pub cslam: crate::config::CslamConfig,
+    /// `[tracking]`: the tracker (no keys yet).
     pub tracking: crate::config::TrackingConfig,
     /// `[sweep]`: passed through, validated by the sweep engine.
     pub sweep: toml::Table,

@@ -27,6 +27,7 @@ pub fn scenario(c: &mut Checks, r: &RawScenario, file_name: &str) -> Scenario {
         perception: section(c, crate::config::PerceptionConfig::from_table(&r.perception)),
         output: section(c, crate::config::OutputConfig::from_table(&r.output)),
         slam: section(c, crate::config::SlamConfig::from_table(&r.slam)),
+        cslam: section(c, crate::config::CslamConfig::from_table(&r.cslam)),
         tracking: section(c, crate::config::TrackingConfig::from_table(&r.tracking)),
         sweep: r.sweep.clone(),
     }

@@ -89,6 +89,10 @@ pub enum Estimate {
     /// The odometry's pose of one sweep, in the CAV's own map frame (the sensor frame of its
     /// first sweep). Boxed: with its 6x6 covariance it is four times a detection estimate.
     Pose(Box<OdometryEstimate>),
+    /// The cooperative SLAM back end's pose of one sweep, in the same map frame: the last
+    /// keyframe's optimised pose and the odometry since (the online estimate, as the CAV
+    /// believed it then). The covariance is the back end's marginal of that keyframe.
+    CooperativePose(Box<OdometryEstimate>),
 }
 
 /// Everything one call into a stack produced, in the order it was produced.

@@ -1,6 +1,6 @@
 //! Feature maps: full (every cell) and sparse (the selected cells M . F).
 
-use super::{header, next_index, open, read_dims, write_index, CodecError, Reader, Writer};
+use super::{header, next_index, open, read_grid_dims, write_index, CodecError, Reader, Writer};
 use super::{KIND_FULL_FEATURES, KIND_SPARSE_FEATURES};
 use crate::perception::{BevGrid, FeatureMap};
 
@@ -41,17 +41,7 @@ pub fn encode_sparse_features(m: &FeatureMap) -> Vec<u8> {
 /// allocated: a sparse map decodes onto a dense one of `cells x channels` values, so a declared
 /// channel count the receiver does not use would let a few bytes allocate gigabytes.
 fn read_header(r: &mut Reader, grid: &BevGrid, channels: usize) -> Result<usize, CodecError> {
-    let (rows, cols) = read_dims(r)?;
-    if rows != grid.rows() || cols != grid.cols() {
-        return Err(CodecError::invalid(
-            "grid",
-            format!(
-                "{rows} x {cols} cells, the receiver's grid is {} x {}",
-                grid.rows(),
-                grid.cols()
-            ),
-        ));
-    }
+    read_grid_dims(r, grid)?;
     let ch = usize::from(r.u16()?);
     if ch != channels {
         return Err(CodecError::invalid(

@@ -1,6 +1,7 @@
 //! Binary masks (D, M): bit-packed or run-length encoded, whichever is smaller.
 
-use super::{header, open, read_dims, CodecError, Reader, Writer, KIND_MASK};
+use super::{header, open, read_grid_dims, CodecError, Reader, Writer, KIND_MASK};
+use crate::bev::BevGrid;
 use crate::perception::BinaryMask;
 
 const FLAG_BITS: u8 = 0;
@@ -78,10 +79,12 @@ fn decode_rle(r: &mut Reader, n: usize) -> Result<Vec<bool>, CodecError> {
     Ok(cells)
 }
 
-/// Decodes a mask written by [`encode_mask`].
-pub fn decode_mask(bytes: &[u8]) -> Result<BinaryMask, CodecError> {
+/// Decodes a mask written by [`encode_mask`] on the receiver's `grid`: a mask of other
+/// dimensions is rejected before anything is allocated (run lengths can describe 2^26 cells in
+/// a few bytes).
+pub fn decode_mask(bytes: &[u8], grid: &BevGrid) -> Result<BinaryMask, CodecError> {
     let mut r = open(bytes, KIND_MASK)?;
-    let (rows, cols) = read_dims(&mut r)?;
+    let (rows, cols) = read_grid_dims(&mut r, grid)?;
     let n = rows * cols;
     let cells = match r.u8()? {
         FLAG_BITS => {

@@ -102,6 +102,26 @@ pub(crate) fn read_dims(r: &mut Reader) -> Result<(usize, usize), CodecError> {
     Ok((rows as usize, cols as usize))
 }
 
+/// Reads the dimensions of a raster and checks them against the receiver's `grid` before
+/// anything is allocated: a message may only describe the grid its receiver works on.
+pub(crate) fn read_grid_dims(
+    r: &mut Reader,
+    grid: &crate::bev::BevGrid,
+) -> Result<(usize, usize), CodecError> {
+    let (rows, cols) = read_dims(r)?;
+    if rows != grid.rows() || cols != grid.cols() {
+        return Err(CodecError::invalid(
+            "grid",
+            format!(
+                "{rows} x {cols} cells, the receiver's grid is {} x {}",
+                grid.rows(),
+                grid.cols()
+            ),
+        ));
+    }
+    Ok((rows, cols))
+}
+
 /// Reads strictly increasing delta-coded indices below `n`: returns the next absolute index.
 pub(crate) fn next_index(r: &mut Reader, prev: Option<u64>, n: usize) -> Result<usize, CodecError> {
     let d = r.varint()?;

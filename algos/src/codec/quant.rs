@@ -2,7 +2,8 @@
 //! sparse around the most frequent value, whichever is smaller. A request map N = 1 - C is
 //! mostly 1, so it travels as the few cells where the ego is confident.
 
-use super::{header, next_index, open, read_dims, write_index, CodecError, KIND_QUANTIZED};
+use super::{header, next_index, open, read_grid_dims, write_index, CodecError, KIND_QUANTIZED};
+use crate::bev::BevGrid;
 
 const FLAG_DENSE: u8 = 0;
 const FLAG_SPARSE: u8 = 1;
@@ -43,10 +44,15 @@ pub fn encode_quantized(rows: usize, cols: usize, values: &[f32]) -> Vec<u8> {
     w.buf
 }
 
-/// Decodes a quantized map: `(rows, cols, values)`.
-pub fn decode_quantized(bytes: &[u8]) -> Result<(usize, usize, Vec<f32>), CodecError> {
+/// Decodes a quantized map on the receiver's `grid`: `(rows, cols, values)`. A map of other
+/// dimensions is rejected before anything is allocated (a sparse map can declare 2^26 cells
+/// in a few bytes).
+pub fn decode_quantized(
+    bytes: &[u8],
+    grid: &BevGrid,
+) -> Result<(usize, usize, Vec<f32>), CodecError> {
     let mut r = open(bytes, KIND_QUANTIZED)?;
-    let (rows, cols) = read_dims(&mut r)?;
+    let (rows, cols) = read_grid_dims(&mut r, grid)?;
     let n = rows * cols;
     let q: Vec<u8> = match r.u8()? {
         FLAG_DENSE => r.take(n)?.to_vec(),

@@ -13,7 +13,9 @@
 //!  features        local features for matching two vehicles' keyframes               (later)
 //!  relative_pose   the relative pose between two vehicles' keyframes                 (later)
 //!  backend         the pose graph over own odometry and inter-vehicle constraints   (later)
+//!  collaboration   whom the ego asks for inter-vehicle constraints        (this module)
 //! ```
 
 pub mod bev;
+pub mod collaboration;
 pub mod odometry;

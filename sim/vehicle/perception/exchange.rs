@@ -147,15 +147,8 @@ impl CooperativePerception {
         let (round, rest) = body.split_first().ok_or("empty request")?;
         let key = (ego, prefix.ego_stamp_ns);
         if !rest.is_empty() {
-            let (_, _, n_e) = codec::decode_quantized(rest).map_err(|e| e.to_string())?;
             let g = self.grid();
-            if n_e.len() != g.num_cells() {
-                return Err(format!(
-                    "request map of {} cells, grid has {}",
-                    n_e.len(),
-                    g.num_cells()
-                ));
-            }
+            let (_, _, n_e) = codec::decode_quantized(rest, &g).map_err(|e| e.to_string())?;
             let ego_in_me = latest.believed.between(&prefix.sender_pose);
             self.state.requests.insert(key, warp_values(&g, &n_e, &g, &ego_in_me, 0.0));
         }
@@ -209,11 +202,9 @@ impl CooperativePerception {
                 if !size_m.iter().all(|v| v.is_finite() && (0.0..=MAX_VEHICLE_SIZE_M).contains(v)) {
                     return Err(format!("vehicle size {size_m:?} m is not plausible"));
                 }
-                let mask = codec::decode_mask(r.take(r.remaining()).map_err(|e| e.to_string())?)
-                    .map_err(|e| e.to_string())?;
-                if mask.rows != g.rows() || mask.cols != g.cols() {
-                    return Err("mask does not match the grid".into());
-                }
+                let mask =
+                    codec::decode_mask(r.take(r.remaining()).map_err(|e| e.to_string())?, &g)
+                        .map_err(|e| e.to_string())?;
                 let [l, w] = size_m.map(f64::from);
                 let footprint = footprint_at(sender_in_ego, l, w);
                 (Reply::DynamicMask(warp_mask(&g, &mask, &g, &sender_in_ego)), Some(footprint))
