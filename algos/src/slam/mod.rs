@@ -11,9 +11,11 @@
 //!  bev             BEV intensity images of the local map around a keyframe   (this module)
 //!  descriptors     place-recognition descriptors of the BEV images                   (later)
 //!  features        local features for matching two vehicles' keyframes               (later)
-//!  relative_pose   the relative pose between two vehicles' keyframes                 (later)
+//!  relative_pose   the relative pose between two vehicles' keyframes (RANSAC), and the
+//!                  ego's indirect pose X_EN through the neighbour (eqs. 1-2)     (this module)
 //!  backend         the pose graph over own odometry and inter-vehicle constraints   (later)
 //! ```
 
 pub mod bev;
 pub mod odometry;
+pub mod relative_pose;
