@@ -21,4 +21,4 @@ pub use messages::MessagesConfig;
 pub use output::{OutputConfig, PlotSpec};
 pub use perception::PerceptionConfig;
 pub use section::{from_section, SectionError};
-pub use stages::{MotionPriorSource, SlamConfig, TrackingConfig};
+pub use stages::{MotionPriorSource, PlaceConfig, SlamConfig, TrackingConfig};

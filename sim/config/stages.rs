@@ -1,9 +1,13 @@
-//! `[slam]` and `[tracking]`: the sections of the SLAM stages (single-vehicle odometry today;
-//! place recognition, relative pose and back end to come) and of the tracker. Both are typed
+//! `[slam]` and `[tracking]`: the sections of the local SLAM stages (single-vehicle odometry,
+//! the place-recognition front end of keyframes) and of the tracker; the cooperative stages
+//! are in `[cslam]`. Both are typed
 //! and strict, so a key written for a stage that does not read it is never ignored silently.
 
 use super::section::{from_section, SectionError};
 use serde::{Deserialize, Serialize};
+use slammot_algos::slam::bev::BevParams;
+use slammot_algos::slam::descriptors::DescriptorKind;
+use slammot_algos::slam::features::ExtractorKind;
 use slammot_algos::slam::odometry::OdometryKind;
 
 /// Where a CAV's odometry takes its motion prior from.
@@ -27,6 +31,67 @@ pub struct SlamConfig {
     pub odometry: Option<OdometryKind>,
     /// The odometry's motion prior.
     pub motion_prior: MotionPriorSource,
+    /// `[slam.place]`: the place-recognition front end of every keyframe (computed only when
+    /// a `[cslam]` policy asks for descriptors, local features or keyframe clouds).
+    pub place: PlaceConfig,
+}
+
+/// `[slam.place]`: BEV images, global descriptors and local features of each keyframe.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlaceConfig {
+    /// The global descriptor (registry: [`DescriptorKind`]): `scan-context`, `intensity-iris`
+    /// or `sequence` (a window of `intensity-iris` frames matched in order).
+    pub descriptor: DescriptorKind,
+    /// The local features (registry: [`ExtractorKind`]): `orb`, `sift` or `bvft`.
+    pub local_features: ExtractorKind,
+    /// Keyframes in the local map window a BEV image is made of.
+    pub keyframe_window: usize,
+    /// `[slam.place.bev]`: resolution, extent and height band of the BEV images.
+    pub bev: BevParams,
+}
+
+impl Default for PlaceConfig {
+    fn default() -> Self {
+        Self {
+            descriptor: DescriptorKind::default(),
+            local_features: ExtractorKind::default(),
+            keyframe_window: 5,
+            bev: BevParams::default(),
+        }
+    }
+}
+
+impl PlaceConfig {
+    fn check(&self) -> Result<(), SectionError> {
+        if !(1..=64).contains(&self.keyframe_window) {
+            return Err(SectionError::new(
+                "slam.place.keyframe_window",
+                format!("must be within 1..=64 keyframes, got {}", self.keyframe_window),
+            ));
+        }
+        let b = &self.bev;
+        let bad = |key: &str, msg: String| Err(SectionError::new(format!("slam.place.bev.{key}"), msg));
+        if !(b.resolution_m.is_finite() && (0.05..=5.0).contains(&b.resolution_m)) {
+            return bad("resolution_m", format!("must be within 0.05..=5 m, got {}", b.resolution_m));
+        }
+        if !(b.half_extent_m.is_finite() && (5.0..=200.0).contains(&b.half_extent_m)) {
+            return bad("half_extent_m", format!("must be within 5..=200 m, got {}", b.half_extent_m));
+        }
+        if (2.0 * b.half_extent_m / b.resolution_m) > 2000.0 {
+            return bad(
+                "resolution_m",
+                format!(
+                    "{} m cells over +-{} m is more than 2000 x 2000 pixels",
+                    b.resolution_m, b.half_extent_m
+                ),
+            );
+        }
+        if !(b.min_z_m.is_finite() && b.max_z_m.is_finite() && b.min_z_m < b.max_z_m) {
+            return bad("min_z_m", format!("must be below max_z_m, got {} and {}", b.min_z_m, b.max_z_m));
+        }
+        Ok(())
+    }
 }
 
 /// `[tracking]`: no keys yet.
@@ -36,11 +101,19 @@ pub struct TrackingConfig {}
 
 impl SlamConfig {
     pub fn from_table(t: &toml::Table) -> Result<Self, SectionError> {
-        from_section(t, "slam").map_err(|e| {
-            let names: Vec<&str> = OdometryKind::ALL.iter().map(|k| k.name()).collect();
-            let valid = format!("odometry: one of {}; motion_prior: wheel, none", names.join(", "));
+        let c: SlamConfig = from_section(t, "slam").map_err(|e| {
+            let names = |v: Vec<&str>| v.join(", ");
+            let valid = format!(
+                "odometry: one of {}; motion_prior: wheel, none; place.descriptor: one of {}; \
+                 place.local_features: one of {}",
+                names(OdometryKind::ALL.iter().map(|k| k.name()).collect()),
+                names(DescriptorKind::ALL.iter().map(|k| k.name()).collect()),
+                names(ExtractorKind::ALL.iter().map(|k| k.name()).collect()),
+            );
             SectionError::new(e.key, format!("{} ({valid})", e.message))
-        })
+        })?;
+        c.place.check()?;
+        Ok(c)
     }
 }
 

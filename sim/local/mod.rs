@@ -7,7 +7,8 @@
 //!  scenario (minus [perception] [channel] [messages] [output] [sweep]) + seed --> LocalKey
 //!                                                                                   |
 //!  LocalProducts { world, index, sweeps: per CAV, in stamp order; front ends: per (CAV, stamp);
-//!                  odometry: one stage per CAV, fed in stamp order }
+//!                  odometry: one stage per CAV, fed in stamp order;
+//!                  place: keyframe BEV images, descriptors, local features per CAV, in order }
 //!      ^ shared (Arc) by every run of the key              computed once, on first demand
 //! ```
 //!
@@ -19,12 +20,14 @@
 mod key;
 mod memo;
 mod odometry;
+mod place;
 
 pub use key::{local_key, local_key_of, LOCAL_KEY_HEX, NON_LOCAL_SECTIONS};
 pub use memo::{FrontEndMemo, SweepMemo, SweepProduct, SweepRngs};
 #[cfg(test)]
 pub(crate) use odometry::test_layout;
 pub use odometry::OdometryMemo;
+pub use place::{KeyframeData, KeyframeProduct, PlaceMemo, PlaceStages};
 
 use crate::kernel::RngStreams;
 use crate::kernel::SimTime;
@@ -47,6 +50,9 @@ pub struct LocalProducts {
     pub drift: Vec<Option<VehicleDrift>>,
     /// Every CAV's odometry, when `[slam] odometry` names one.
     pub odometry: Option<Arc<OdometryMemo>>,
+    /// Every CAV's place front end at its keyframes (with odometry; computed only when a run
+    /// asks, i.e. when its `[cslam]` policy exchanges keyframe data).
+    pub place: Option<Arc<PlaceMemo>>,
 }
 
 /// Why local products could not be built.
@@ -103,7 +109,8 @@ impl LocalProducts {
         let layout = lidar_layout(scn)?;
         let odometry =
             scn.slam.odometry.map(|kind| Arc::new(OdometryMemo::new(kind, cavs, &layout, retain)));
-        Ok(Self { seed, world, index, sweeps, front_ends, drift, odometry })
+        let place = odometry.as_ref().map(|_| Arc::new(PlaceMemo::new(&scn.slam.place, cavs, retain)));
+        Ok(Self { seed, world, index, sweeps, front_ends, drift, odometry, place })
     }
 
     /// The true LiDAR frame of CAV `cav` (CAV order) at `t`: the ground truth of its sensor
@@ -132,6 +139,9 @@ impl LocalProducts {
         if let Some(o) = &self.odometry {
             o.evict_before(before_ns);
         }
+        if let Some(p) = &self.place {
+            p.evict_before(before_ns);
+        }
     }
 
     /// Bytes held by the memoized products (clouds and front ends).
@@ -139,6 +149,7 @@ impl LocalProducts {
         self.sweeps.retained_bytes()
             + self.front_ends.retained_bytes()
             + self.odometry.as_ref().map_or(0, |o| o.retained_bytes())
+            + self.place.as_ref().map_or(0, |p| p.retained_bytes())
     }
 }
 

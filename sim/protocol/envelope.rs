@@ -69,6 +69,18 @@ impl MessageKind {
         }
     }
 
+    /// Whether the cooperative SLAM stage reads this kind.
+    pub fn is_slam(self) -> bool {
+        matches!(
+            self,
+            MessageKind::DescriptorQuery
+                | MessageKind::DescriptorReply
+                | MessageKind::FeatureRequest
+                | MessageKind::LocalFeatures
+                | MessageKind::KeyframeCloud
+        )
+    }
+
     /// Name used in CSV columns and logs.
     pub fn name(self) -> &'static str {
         match self {

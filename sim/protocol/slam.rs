@@ -4,7 +4,7 @@
 //!  every SLAM payload:     target u32 (u32::MAX = every CAV) | query_stamp_ns u64 | body
 //!  DescriptorQuery body:   the ego's place descriptor (codec)
 //!  DescriptorReply body:   frame_stamp_ns u64 | distance f64
-//!  FeatureRequest body:    frame_stamp_ns u64 (0: the latest keyframe) | what u8 (0 local
+//!  FeatureRequest body:    frame_stamp_ns u64 (u64::MAX: the latest keyframe) | what u8 (0 local
 //!                          features, 1 the keyframe cloud)
 //!  LocalFeatures body:     frame_stamp_ns u64 | frame pose in the sender's map: x_m, y_m, z_m,
 //!                          yaw_rad f64 | local features (codec)
@@ -18,6 +18,9 @@ use slammot_algos::codec::{CodecError, Reader, Writer};
 use slammot_algos::{Pose2, Pose3};
 
 pub use super::perception::BROADCAST;
+
+/// The frame stamp of a feature request that asks for the latest keyframe.
+pub const LATEST: u64 = u64::MAX;
 
 /// The common prefix of a SLAM payload.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -27,7 +27,11 @@ impl Sim<'_> {
                 Some(t) => vec![t],
                 None => (0..self.cavs.len() as u32).filter(|&c| c != from).collect(),
             };
-            self.eval.sent(now.0, from, &to, n, o.cells);
+            // Perception's communication volume counts perception messages only; the SLAM
+            // kinds have their own byte counts.
+            if !o.kind.is_slam() {
+                self.eval.sent(now.0, from, &to, n, o.cells);
+            }
         }
         for (at_ns, timer) in out.timers {
             ctx.schedule_at(SimTime(at_ns), Event::Stack { cav, timer });
@@ -37,6 +41,7 @@ impl Sim<'_> {
                 Estimate::Detections(d) => self.evaluate_detections(cav, d),
                 Estimate::Pose(p) => self.odometry_log.record(cav, *p),
                 Estimate::CooperativePose(p) => self.cslam_log.record(cav, *p),
+                Estimate::InterVehicle(e) => self.evaluate_inter_vehicle(cav, *e),
             }
         }
     }

@@ -189,6 +189,8 @@ pub(super) struct Sim<'a> {
     pub odometry_log: OdometryLog,
     /// The cooperative SLAM back end's pose estimates (same frames as the odometry's).
     pub cslam_log: OdometryLog,
+    /// Every inter-vehicle attempt of the cooperative SLAM egos, judged.
+    pub inter_vehicle_log: super::cslam_eval::InterVehicleLog,
     /// Recording and scan exports (see [`super::sinks`]).
     pub sinks: Vec<Box<dyn Sink>>,
     pub end: SimTime,
@@ -268,6 +270,7 @@ impl<'a> Sim<'a> {
             sensor_log: SensorLog::default(),
             odometry_log: OdometryLog::default(),
             cslam_log: OdometryLog::default(),
+            inter_vehicle_log: Default::default(),
             sinks,
             end: SimTime::ZERO + SimDuration::from_secs_f64(scn.scenario.duration_s),
             failure: None,

@@ -12,7 +12,8 @@
 //!     |                                           +------- RadioGeometry <----+ (positions, LOS)
 //!     v
 //!  outputs: config.toml (+hash, git rev), ground_truth.csv, sensors.csv, channel_*.csv,
-//!           metrics.csv, odometry.csv and tum/ (trajectory.rs), events digest; optional MCAP
+//!           metrics.csv, odometry.csv, cslam.csv and tum/ (trajectory.rs; cslam_eval.rs judges
+//!           the inter-vehicle attempts), events digest; optional MCAP
 //! ```
 //!
 //! Ordering: the earliest of the kernel's next event and the medium's next wake-up is
@@ -20,6 +21,7 @@
 //! is visible to a stack event at `t`.
 
 mod cav;
+mod cslam_eval;
 mod dispatch;
 mod driver;
 mod error;

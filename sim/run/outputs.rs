@@ -20,6 +20,7 @@ impl Sim<'_> {
         self.outcomes.add_metrics(&mut m);
         self.eval.add_metrics(&mut m, (self.end.0 / self.eval_frame_ns()) as u32);
         self.odometry_metrics(&mut m);
+        self.inter_vehicle_metrics(&mut m);
         for kind in MessageKind::ALL {
             let Some(o) = self.outcomes.kinds.get(&(kind as u64)) else { continue };
             if o.messages_offered == 0 {

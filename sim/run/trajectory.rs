@@ -203,8 +203,12 @@ impl Sim<'_> {
         }
         let pre = log.prefix();
         let errors = self.trajectory_errors(log);
+        let is_ego = |c: usize| match log {
+            PoseLog::Odometry => self.stacks[c].is_ego(),
+            PoseLog::Cooperative => self.stacks[c].is_slam_ego(),
+        };
         let egos: Vec<&TrajectoryErrors> = (0..self.cavs.len())
-            .filter(|&c| self.stacks[c].is_ego() && errors[c].sweeps > 0)
+            .filter(|&c| is_ego(c) && errors[c].sweeps > 0)
             .map(|c| &errors[c])
             .collect();
         for (k, (name, _)) in TrajectoryErrors::default().counts().iter().enumerate() {

@@ -3,6 +3,7 @@
 //! it evaluates as ego.
 
 use super::local::LocalStages;
+use super::cslam::CooperativeSlam;
 use super::odometry::LocalOdometry;
 use super::perception::{state::PerceptionState, CooperativePerception};
 use super::VehicleStack;
@@ -59,6 +60,16 @@ pub fn build_stacks(
                 odometry: (local.odometry.clone())
                     .map(|memo| LocalOdometry::new(id, memo, scn.slam.motion_prior)),
                 pose: cfg.pose.build(cfg.pose_noise(), pose_rng),
+                cslam: local.odometry.as_ref().map(|_| {
+                    let place = scn.cslam.cooperates().then(|| local.place.clone()).flatten();
+                    CooperativeSlam::new(
+                        id,
+                        scn.cslam.is_ego(&c.name),
+                        &scn.cslam,
+                        place,
+                        streams.stream(c.vehicle as u64, "cslam"),
+                    )
+                }),
                 perception: CooperativePerception {
                     id,
                     is_ego: all || cfg.egos.contains(&c.name),

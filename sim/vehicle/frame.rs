@@ -5,7 +5,9 @@
 //!  on_sensor(Lidar)   0. local:   odometry of the sweep (every sweep, in order); its estimate
 //!                                 out at the odometry timer, the sweep end
 //!                     keep the sweep; front-end timer at sweep end + frontend_ms
-//!  on_timer(Odometry) pose estimate of the sweep (map frame)
+//!  on_timer(Odometry) pose estimate of the sweep (map frame); 5. coop SLAM: a keyframe
+//!                     joins the pose graph and may open an exchange; cooperative pose
+//!  on_timer(SlamSelect) coop SLAM: choose among the similarity replies (messages)
 //!  on_timer(FrontEnd) 1. local:   BEV front end F, C, D, N and single-vehicle boxes
 //!                     2. pose:    the pose believed at the sweep start
 //!                     3. coop:    open the policy's exchange (messages)
@@ -33,8 +35,12 @@ impl VehicleStack {
             SensorInput::Lidar(sweep) => {
                 // 0. Local: the odometry sees every sweep, whatever the perception does.
                 if let Some(o) = &mut self.odometry {
-                    if o.on_sweep(sweep.stamp_ns, &sweep.cloud) {
+                    if let Some(est) = o.on_sweep(sweep.stamp_ns, &sweep.cloud) {
                         out.timer(sweep.end_ns, Timer::Odometry { stamp_ns: sweep.stamp_ns });
+                        // A keyframe's place front end works on the sweep now.
+                        if let Some(c) = &mut self.cslam {
+                            c.on_sweep(&est, &sweep.cloud);
+                        }
                     }
                 }
                 if self.perception.needs_front_end() {
@@ -61,13 +67,9 @@ impl VehicleStack {
             Timer::Select { stamp_ns } => {
                 StackOutput { messages: self.perception.select(stamp_ns), ..StackOutput::default() }
             }
-            Timer::Odometry { stamp_ns } => StackOutput {
-                estimates: (self.odometry.as_mut())
-                    .map(|o| o.take(stamp_ns))
-                    .unwrap_or_default()
-                    .into_iter()
-                    .map(|odometry| Estimate::Pose(Box::new(odometry)))
-                    .collect(),
+            Timer::Odometry { stamp_ns } => self.odometry_out(now_ns, stamp_ns),
+            Timer::SlamSelect { stamp_ns } => StackOutput {
+                messages: self.cslam.as_mut().map(|c| c.select(stamp_ns)).unwrap_or_default(),
                 ..StackOutput::default()
             },
             Timer::Fuse { stamp_ns } => StackOutput {
@@ -80,6 +82,21 @@ impl VehicleStack {
                 ..StackOutput::default()
             },
         }
+    }
+
+    /// The odometry estimates of sweeps up to `stamp_ns` (at its sweep's end), and what the
+    /// cooperative SLAM makes of them.
+    fn odometry_out(&mut self, now_ns: u64, stamp_ns: u64) -> StackOutput {
+        let mut out = StackOutput::default();
+        let estimates = self.odometry.as_mut().map(|o| o.take(stamp_ns)).unwrap_or_default();
+        for e in estimates {
+            out.estimates.push(Estimate::Pose(Box::new(e)));
+            if let Some(c) = &mut self.cslam {
+                let more = c.on_odometry(now_ns, &e, &self.perception.state.last_fused_from);
+                out.append(more);
+            }
+        }
+        out
     }
 
     /// The frame of the sweep `stamp_ns`, once its front end is done.
@@ -111,6 +128,12 @@ impl VehicleStack {
     /// A message delivered to this CAV (already checked against its checksum). Kinds no stage
     /// of this stack reads are ignored; an undecodable body is an error for the run to count.
     pub fn on_message(&mut self, env: &Envelope) -> Result<StackOutput, String> {
+        if env.kind.is_slam() {
+            return match &mut self.cslam {
+                Some(c) => c.on_message(env),
+                None => Ok(StackOutput::default()),
+            };
+        }
         let perception = matches!(
             env.kind,
             MessageKind::PerceptionRequest

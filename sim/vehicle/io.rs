@@ -42,6 +42,9 @@ pub enum Timer {
     Select { stamp_ns: u64 },
     /// As ego: fuse what arrived for the frame.
     Fuse { stamp_ns: u64 },
+    /// As cooperative SLAM ego: choose among the similarity replies of the query at the
+    /// keyframe `stamp_ns`.
+    SlamSelect { stamp_ns: u64 },
     /// The odometry has the whole sweep (its end): its pose estimate is out.
     Odometry { stamp_ns: u64 },
 }
@@ -54,6 +57,9 @@ impl Timer {
             Timer::Select { stamp_ns } => write!(f, "select cav{cav} sweep={stamp_ns}"),
             Timer::Fuse { stamp_ns } => write!(f, "fuse cav{cav} sweep={stamp_ns}"),
             Timer::Odometry { stamp_ns } => write!(f, "odometry cav{cav} sweep={stamp_ns}"),
+            Timer::SlamSelect { stamp_ns } => {
+                write!(f, "slam-select cav{cav} keyframe={stamp_ns}")
+            }
         }
     }
 }
@@ -93,6 +99,32 @@ pub enum Estimate {
     /// keyframe's optimised pose and the odometry since (the online estimate, as the CAV
     /// believed it then). The covariance is the back end's marginal of that keyframe.
     CooperativePose(Box<OdometryEstimate>),
+    /// One inter-vehicle relative pose attempt of an ego (cooperative SLAM).
+    InterVehicle(Box<InterVehicleEstimate>),
+}
+
+/// An ego's attempt at the relative pose of a neighbour's keyframe, with what the evaluation
+/// needs to judge it against the truth (keypoints and matches, both frames' stamps).
+#[derive(Debug, Clone)]
+pub struct InterVehicleEstimate {
+    /// The ego's query keyframe [ns].
+    pub ego_stamp_ns: u64,
+    pub neighbour: u32,
+    /// The neighbour's keyframe [ns].
+    pub neighbour_stamp_ns: u64,
+    /// Descriptor distance of the neighbour's similarity reply (descriptor exchanges only).
+    pub distance: Option<f64>,
+    /// Keypoint positions of the ego's and the neighbour's keyframes, each in its sensor frame
+    /// [m].
+    pub query_keypoints_m: Vec<[f64; 2]>,
+    pub train_keypoints_m: Vec<[f64; 2]>,
+    /// `(query, train)` keypoint indices of the matches.
+    pub matches: Vec<(u32, u32)>,
+    /// The accepted relative pose (neighbour keyframe in the ego keyframe) and its inliers, or
+    /// why RANSAC rejected the matches.
+    pub outcome: Result<(Pose2, usize), String>,
+    /// Whether the constraint entered the ego's pose graph.
+    pub in_graph: bool,
 }
 
 /// Everything one call into a stack produced, in the order it was produced.
@@ -107,5 +139,12 @@ pub struct StackOutput {
 impl StackOutput {
     pub fn timer(&mut self, at_ns: u64, timer: Timer) {
         self.timers.push((at_ns, timer));
+    }
+
+    /// Appends everything `other` produced after what this holds.
+    pub fn append(&mut self, mut other: StackOutput) {
+        self.messages.append(&mut other.messages);
+        self.timers.append(&mut other.timers);
+        self.estimates.append(&mut other.estimates);
     }
 }

@@ -7,6 +7,7 @@
 //!                          | local stages:  odometry, BEV front end (memoized per key)     |
 //!                          | pose source:   the pose the CAV believes (oracle, noisy, ...)  |
 //!                          | cooperative:   selection exchange -> fusion -> detections      |
+//!                          |                place query -> relative pose -> pose graph      |
 //!                          +---------------------------------------------------------------+
 //!                         /                            |                  \
 //!            messages to send                   timers to set        estimates (detections, the
@@ -19,6 +20,7 @@
 //! on the policy, the budgets and the messages.
 
 mod build;
+pub mod cslam;
 mod frame;
 pub mod io;
 pub mod local;
@@ -42,6 +44,8 @@ pub struct VehicleStack {
     odometry: Option<odometry::LocalOdometry>,
     pose: Box<dyn PoseSource>,
     perception: CooperativePerception,
+    /// Cooperative SLAM (with odometry): the pose graph as ego, answers as neighbour.
+    cslam: Option<cslam::CooperativeSlam>,
     /// The sweep waiting for its front end.
     pending_sweep: Option<SweepInput>,
 }
@@ -49,6 +53,11 @@ pub struct VehicleStack {
 impl VehicleStack {
     pub fn is_ego(&self) -> bool {
         self.perception.is_ego
+    }
+
+    /// Whether this CAV runs the cooperative SLAM back end (its `cslam_*` metrics).
+    pub fn is_slam_ego(&self) -> bool {
+        self.cslam.as_ref().is_some_and(|c| c.is_ego)
     }
 
     /// The BEV area the stack detects in (its sensor frame): where its detections are judged.

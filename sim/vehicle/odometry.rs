@@ -66,18 +66,14 @@ impl LocalOdometry {
     }
 
     /// Processes the sweep `stamp_ns` (every sweep of the CAV, in order); its estimate waits
-    /// for [`take`](Self::take). Returns whether there was one.
-    pub fn on_sweep(&mut self, stamp_ns: u64, cloud: &PointCloud) -> bool {
+    /// for [`take`](Self::take), and is returned for the stages that work on the sweep now.
+    pub fn on_sweep(&mut self, stamp_ns: u64, cloud: &PointCloud) -> Option<OdometryEstimate> {
         let prior = self.prior(stamp_ns);
         self.wheel.retain(|s| s.t.0 >= stamp_ns);
         self.last_stamp_ns = Some(stamp_ns);
-        match self.memo.get(self.cav, stamp_ns, cloud, prior.as_ref()) {
-            Some(e) => {
-                self.ready.push_back(e);
-                true
-            }
-            None => false,
-        }
+        let e = self.memo.get(self.cav, stamp_ns, cloud, prior.as_ref())?;
+        self.ready.push_back(e);
+        Some(e)
     }
 
     /// The estimate of the sweep `stamp_ns`, and those of any earlier sweeps still waiting.
@@ -116,7 +112,7 @@ mod tests {
         let first = o.prior(200_000_000);
         assert_eq!(first, Some(MotionPrior::Wheel { speed_mps: 5.0, yaw_rate_radps: 0.01 }));
         let empty = PointCloud { stamp_ns: 200_000_000, points: Vec::new() };
-        assert!(o.on_sweep(200_000_000, &empty));
+        assert!(o.on_sweep(200_000_000, &empty).is_some());
         o.on_wheel(sample(250, 2.0));
         // The next interval [200, 300) holds the samples at 200 and 250 ms.
         let next = o.prior(300_000_000);

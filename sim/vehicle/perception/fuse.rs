@@ -24,6 +24,7 @@ impl CooperativePerception {
         }
         inputs.sort_by_key(|(s, _)| *s);
         let fused_from: Vec<u32> = inputs.iter().map(|(s, _)| *s).collect();
+        self.state.last_fused_from = fused_from.clone();
         let detections = self.fuse(&p.frame, &inputs);
         Some(DetectionEstimate { stamp_ns, detections, fused_from, cloud: p.frame.cloud })
     }

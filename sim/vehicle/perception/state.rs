@@ -60,6 +60,8 @@ pub struct PerceptionState {
     pub pending: BTreeMap<u64, EgoFrame>,
     /// As an ego: the latest broadcast from each neighbour.
     pub inbox: BTreeMap<u32, Received>,
+    /// As an ego: the neighbours whose data the last fused frame used.
+    pub last_fused_from: Vec<u32>,
 }
 
 impl PerceptionState {

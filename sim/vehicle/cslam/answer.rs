@@ -1,0 +1,101 @@
+//! The neighbour side of cooperative SLAM: similarity replies to descriptor queries, and the
+//! local features (or the cloud) of a keyframe on request.
+
+use super::CooperativeSlam;
+use crate::protocol::slam::{self, FrameRef, SlamPrefix, Wanted, LATEST};
+use crate::protocol::MessageKind;
+use crate::vehicle::io::Outgoing;
+use slammot_algos::codec::{self, FloatPrecision};
+use slammot_algos::{LidarPoint, PointCloud, Pose3, Se3};
+
+use super::graph::planar;
+
+/// A pose of the sender's map as a reply carries it: planar pose and height.
+fn frame_ref(stamp_ns: u64, pose: &Se3) -> FrameRef {
+    FrameRef { stamp_ns, pose: Pose3::new(planar(pose), pose.translation_m.z) }
+}
+
+impl CooperativeSlam {
+    /// A descriptor query from `ego`: the reply names this CAV's keyframe whose sequence is
+    /// most similar (ties: the later keyframe), or nothing while it has none.
+    pub(super) fn on_query(
+        &mut self,
+        ego: u32,
+        prefix: SlamPrefix,
+        body: &[u8],
+    ) -> Result<Vec<Outgoing>, String> {
+        let Some(place) = &self.place else { return Ok(Vec::new()) };
+        let query = codec::decode_place(body).map_err(|e| e.to_string())?;
+        let mut best: Option<(u64, f64)> = None;
+        for k in &self.keyframes {
+            let Some(seq) = &k.sequence else { continue };
+            let d = place.stages.descriptor.distance(&query, seq);
+            if d.is_finite() && best.is_none_or(|(_, b)| d <= b) {
+                best = Some((k.product.stamp_ns, d));
+            }
+        }
+        let Some((frame_stamp_ns, distance)) = best else { return Ok(Vec::new()) };
+        let p = SlamPrefix { target: ego, query_stamp_ns: prefix.query_stamp_ns };
+        Ok(vec![Outgoing {
+            to: Some(ego),
+            kind: MessageKind::DescriptorReply,
+            stamp_ns: frame_stamp_ns,
+            payload: slam::encode_reply(&p, frame_stamp_ns, distance),
+            cells: 0,
+        }])
+    }
+
+    /// A request from `ego` for keyframe `frame_stamp_ns` ([`LATEST`]): its local features,
+    /// or its deskewed cloud, with its pose in this CAV's map.
+    pub(super) fn on_request(
+        &mut self,
+        ego: u32,
+        prefix: SlamPrefix,
+        body: &[u8],
+    ) -> Result<Vec<Outgoing>, String> {
+        let (frame_stamp_ns, wanted) = slam::decode_request(body).map_err(|e| e.to_string())?;
+        let p = SlamPrefix { target: ego, query_stamp_ns: prefix.query_stamp_ns };
+        let (kind, stamp_ns, payload) = match wanted {
+            Wanted::LocalFeatures => {
+                let k = if frame_stamp_ns == LATEST {
+                    self.keyframes.last()
+                } else {
+                    let i = self
+                        .keyframes
+                        .binary_search_by_key(&frame_stamp_ns, |k| k.product.stamp_ns)
+                        .ok();
+                    i.map(|i| &self.keyframes[i])
+                };
+                let Some(k) = k else { return Ok(Vec::new()) };
+                let precision = if self.cfg.float_descriptors_as_u8 {
+                    FloatPrecision::U8
+                } else {
+                    FloatPrecision::F32
+                };
+                let features = codec::encode_local_features(&k.product.features, precision);
+                let f = frame_ref(k.product.stamp_ns, &k.product.pose);
+                (MessageKind::LocalFeatures, f.stamp_ns, slam::encode_frame(&p, &f, &features))
+            }
+            Wanted::Cloud => {
+                let Some((stamp, pose, points)) = &self.latest_cloud else { return Ok(Vec::new()) };
+                let cloud = PointCloud {
+                    stamp_ns: *stamp,
+                    points: points
+                        .iter()
+                        .map(|&[x_m, y_m, z_m, intensity]| LidarPoint {
+                            x_m,
+                            y_m,
+                            z_m,
+                            intensity,
+                            time_offset_s: 0.0,
+                        })
+                        .collect(),
+                };
+                let f = frame_ref(*stamp, pose);
+                let points = codec::encode_points(&cloud, 1);
+                (MessageKind::KeyframeCloud, f.stamp_ns, slam::encode_frame(&p, &f, &points))
+            }
+        };
+        Ok(vec![Outgoing { to: Some(ego), kind, stamp_ns, payload, cells: 0 }])
+    }
+}

@@ -1,0 +1,191 @@
+//! The ego's pose graph: its keyframes joined by odometry factors (eq. 3), and inter-vehicle
+//! factors between a neighbour's map anchor and a keyframe (eqs. 1, 2 and 4).
+//!
+//! The paper turns each relative pose into the indirect ego pose `X_EN = T * X_N * delta^-1`
+//! (eq. 2) with the neighbour-map-to-ego-map transform `T` of eq. 1, and adds the unary factor
+//! `X_EN^-1 X_E` (eq. 4). Here `T` is a variable of the graph (an anchor per neighbour, set
+//! at its first constraint by eq. 1), so the factor is `Between(T, X_E)` with the measured
+//! `X_N * delta^-1`: the paper's factor when `T` is held at its first value, and unbiased by
+//! that first value when later constraints disagree with it.
+//!
+//! Poses are planar (SE(2)); the odometry's height, roll and pitch are carried through the
+//! correction of the last keyframe (`graph pose * odometry pose^-1`, a rotation about the map's
+//! z and a planar shift).
+
+use crate::config::CslamConfig;
+use slammot_algos::geometry::lie::{Covariance, LieGroup};
+use slammot_algos::slam::backend::{
+    information_from_covariance, BackendKind, BetweenFactor, Factor, PoseGraphBackend,
+    PriorFactor, RobustKernel, VarId,
+};
+use slammot_algos::slam::odometry::OdometryEstimate;
+use slammot_algos::{Pose2, Se3};
+use std::collections::BTreeMap;
+
+/// Standard deviation of the prior that fixes the first keyframe (the map frame's origin).
+const ANCHOR_SIGMA: f64 = 1e-6;
+
+/// The planar part of a 3D pose: x, y and the yaw of its x axis.
+pub fn planar(p: &Se3) -> Pose2 {
+    let r = p.rotation_matrix();
+    Pose2::new(p.translation_m.x, p.translation_m.y, r[(1, 0)].atan2(r[(0, 0)]))
+}
+
+fn diagonal(sx: f64, sy: f64, syaw: f64) -> Covariance<3> {
+    Covariance::<3>::from_diagonal(&nalgebra::Vector3::new(sx * sx, sy * sy, syaw * syaw))
+}
+
+/// Why a constraint did not enter the graph.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ConstraintError {
+    UnknownKeyframe(u64),
+    Refused(String),
+}
+
+pub struct EgoGraph {
+    backend: Box<dyn PoseGraphBackend>,
+    cfg: CslamConfig,
+    /// `(stamp, variable, planar odometry pose)` of every keyframe, in order.
+    keyframes: Vec<(u64, VarId, Pose2)>,
+    anchors: BTreeMap<u32, VarId>,
+    /// Graph pose of the last keyframe times its odometry pose^-1 (identity before any
+    /// inter-vehicle factor).
+    correction: Se3,
+    inter_vehicle_factors: usize,
+}
+
+impl EgoGraph {
+    pub fn new(cfg: &CslamConfig) -> Self {
+        Self {
+            backend: BackendKind::IncrementalLm.build(),
+            cfg: cfg.clone(),
+            keyframes: Vec::new(),
+            anchors: BTreeMap::new(),
+            correction: Se3::identity(),
+            inter_vehicle_factors: 0,
+        }
+    }
+
+    pub fn keyframes(&self) -> usize {
+        self.keyframes.len()
+    }
+
+    pub fn inter_vehicle_factors(&self) -> usize {
+        self.inter_vehicle_factors
+    }
+
+    /// The odometry factor's covariance over the planar step `z` (the `[cslam]` noise model).
+    fn odometry_covariance(&self, z: &Pose2) -> Covariance<3> {
+        let c = &self.cfg;
+        let d = z.translation_norm_m();
+        let s = (c.odometry_sigma_pct * 0.01 * d).max(c.odometry_sigma_floor_m);
+        let syaw = (c.odometry_sigma_yaw_deg_per_m * d)
+            .max(c.odometry_sigma_yaw_floor_deg)
+            .to_radians();
+        diagonal(s, s, syaw)
+    }
+
+    /// Adds the keyframe of `est`: the first one fixed by a prior, the others joined to the
+    /// previous one by the odometry step.
+    pub fn add_keyframe(&mut self, est: &OdometryEstimate) {
+        let odom = planar(&est.pose);
+        let var = match self.keyframes.last() {
+            None => {
+                let var = self.backend.add_variable(odom);
+                let info = information_from_covariance(&diagonal(
+                    ANCHOR_SIGMA,
+                    ANCHOR_SIGMA,
+                    ANCHOR_SIGMA,
+                ));
+                if let Some(info) = info {
+                    let _ = self.backend.add_factor(Factor::Prior(PriorFactor::new(var, odom, info)));
+                }
+                var
+            }
+            Some(&(_, prev, prev_odom)) => {
+                let z = prev_odom.between(&odom);
+                let start = self.backend.estimate(prev).unwrap_or(prev_odom);
+                let var = self.backend.add_variable(start.compose(&z));
+                if let Some(info) = information_from_covariance(&self.odometry_covariance(&z)) {
+                    let f = BetweenFactor::new(prev, var, z, info);
+                    let _ = self.backend.add_factor(Factor::Between(f));
+                }
+                var
+            }
+        };
+        self.keyframes.push((est.stamp_ns, var, odom));
+        // Without inter-vehicle factors the chain is its own optimum: no solve needed.
+        if self.inter_vehicle_factors > 0 {
+            self.backend.update();
+        }
+        self.refresh_correction();
+    }
+
+    fn refresh_correction(&mut self) {
+        if let Some(&(_, var, odom)) = self.keyframes.last() {
+            let est = self.backend.estimate(var).unwrap_or(odom);
+            self.correction = Se3::from_pose2(&est).compose(&Se3::from_pose2(&odom).inverse());
+        }
+    }
+
+    /// The graph's pose of the sweep whose odometry pose is `odometry`.
+    pub fn pose_of(&self, odometry: &Se3) -> Se3 {
+        self.correction.compose(odometry)
+    }
+
+    /// The graph's current estimate of keyframe `stamp_ns`.
+    pub fn keyframe_pose(&self, stamp_ns: u64) -> Option<Pose2> {
+        let i = self.keyframes.binary_search_by_key(&stamp_ns, |k| k.0).ok()?;
+        let (_, var, odom) = self.keyframes[i];
+        Some(self.backend.estimate(var).unwrap_or(odom))
+    }
+
+    /// An inter-vehicle constraint at keyframe `stamp_ns`: the neighbour `from`'s keyframe at
+    /// `x_n` in its own map, seen at `delta` (its pose in the ego keyframe's frame) with
+    /// covariance `cov_delta` (right perturbation of `delta`). The first constraint of a
+    /// neighbour sets its anchor by eq. 1; every one adds `Between(anchor, X_E)`.
+    pub fn add_inter_vehicle(
+        &mut self,
+        from: u32,
+        stamp_ns: u64,
+        x_n: &Pose2,
+        delta: &Pose2,
+        cov_delta: &Covariance<3>,
+    ) -> Result<(), ConstraintError> {
+        let i = (self.keyframes.binary_search_by_key(&stamp_ns, |k| k.0))
+            .map_err(|_| ConstraintError::UnknownKeyframe(stamp_ns))?;
+        let (_, var_e, odom_e) = self.keyframes[i];
+        // The ego keyframe in the neighbour's map: X_N * delta^-1.
+        let measured = x_n.compose(&delta.inverse());
+        // Right perturbation of delta by tau moves `measured` by -Ad_delta tau.
+        let ad = delta.adjoint();
+        let c = &self.cfg;
+        let floor = diagonal(
+            c.inter_vehicle_sigma_floor_m,
+            c.inter_vehicle_sigma_floor_m,
+            c.inter_vehicle_sigma_yaw_floor_deg.to_radians(),
+        );
+        let cov = ad * cov_delta * ad.transpose() + floor;
+        let info = information_from_covariance(&cov)
+            .ok_or_else(|| ConstraintError::Refused("covariance not positive definite".into()))?;
+        let anchor = match self.anchors.get(&from) {
+            Some(&a) => a,
+            None => {
+                let x_e = self.backend.estimate(var_e).unwrap_or(odom_e);
+                // Eq. 1: T = X_E * delta * X_N^-1.
+                let a = self.backend.add_variable(x_e.compose(&measured.inverse()));
+                self.anchors.insert(from, a);
+                a
+            }
+        };
+        let mut f = BetweenFactor::new(anchor, var_e, measured, info);
+        f.kernel = RobustKernel::Huber { k: 1.345 };
+        self.backend
+            .add_factor(Factor::Between(f))
+            .map_err(|e| ConstraintError::Refused(e.to_string()))?;
+        self.inter_vehicle_factors += 1;
+        self.backend.update();
+        self.refresh_correction();
+        Ok(())
+    }
+}
