@@ -11,6 +11,7 @@
 //! | 5 boxes | count u32, (x, y, yaw, length, width, score) f32 per box: 24 B |
 //! | 6 points | flag u8 (0 f32 x y z intensity: 16 B/point as KITTI .bin; 1 int16 x y z at 1 cm + u8 intensity: 7 B/point), stamp_ns u64, count u32, points |
 //! | 7 descriptors | count u32, dim u32, count x dim f32 |
+//! | 8 place descriptor | frame kind u8 (1 scan-context, 2 intensity-iris), frames u16, rows u16, cols u16, flag u8 (0 f32 values; 1 bits packed LSB first, values 0 or 1, padding 0), frames x rows x cols values |
 //!
 //! Decoding never panics and never trusts a length: every count is checked against the bytes
 //! left, floats must be finite, trailing bytes are an error.
@@ -22,6 +23,7 @@ mod boxes;
 mod bytes;
 mod features;
 mod mask;
+mod place;
 mod points;
 mod quant;
 
@@ -30,6 +32,7 @@ pub use boxes::{decode_descriptors, encode_descriptors};
 pub use bytes::{Reader, Writer};
 pub use features::{decode_features, encode_full_features, encode_sparse_features};
 pub use mask::{decode_mask, encode_mask};
+pub use place::{decode_place, encode_place};
 pub use points::{decode_points, encode_points, encode_points_quantized};
 pub use quant::{decode_quantized, encode_quantized};
 
@@ -46,6 +49,7 @@ pub const KIND_SPARSE_FEATURES: u8 = 4;
 pub const KIND_BOXES: u8 = 5;
 pub const KIND_POINTS: u8 = 6;
 pub const KIND_DESCRIPTORS: u8 = 7;
+pub const KIND_PLACE: u8 = 8;
 
 /// Largest grid a message may declare (2^26 cells).
 pub const MAX_CELLS: u64 = 1 << 26;

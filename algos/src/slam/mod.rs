@@ -9,11 +9,13 @@
 //!      |           frame, keyframes, degeneracy                                  (this module)
 //!      v
 //!  bev             BEV intensity images of the local map around a keyframe   (this module)
-//!  descriptors     place-recognition descriptors of the BEV images                   (later)
+//!  descriptors     global place-recognition descriptors of the local map, single frame and
+//!                  sequence                                                     (this module)
 //!  features        local features for matching two vehicles' keyframes               (later)
 //!  relative_pose   the relative pose between two vehicles' keyframes                 (later)
 //!  backend         the pose graph over own odometry and inter-vehicle constraints   (later)
 //! ```
 
 pub mod bev;
+pub mod descriptors;
 pub mod odometry;

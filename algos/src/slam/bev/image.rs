@@ -64,8 +64,11 @@ impl BevImage {
                 counts[idx] += 1;
             }
         }
-        let means: Vec<f64> =
-            sums.iter().zip(&counts).map(|(s, &n)| if n > 0 { s / f64::from(n) } else { 0.0 }).collect();
+        let means: Vec<f64> = sums
+            .iter()
+            .zip(&counts)
+            .map(|(s, &n)| if n > 0 { s / f64::from(n) } else { 0.0 })
+            .collect();
         let brightest = means.iter().copied().fold(0.0f64, f64::max);
         let scale = if brightest > 0.0 { 1.0 / brightest } else { 0.0 };
         let pixels = means.iter().map(|m| (m * scale) as f32).collect();
