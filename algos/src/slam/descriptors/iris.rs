@@ -30,7 +30,7 @@ pub struct IrisParams {
     pub sectors: usize,
     /// Radius of the polar image [m] (the default BEV image reaches 40 m along its axes).
     pub max_radius_m: f64,
-    /// Log-Gabor scales (filters), each 2 bits per polar cell.
+    /// Log-Gabor scales (filters), each 2 bits per polar cell (1 to 32).
     pub scales: usize,
     /// Wavelength of the first scale [sectors].
     pub min_wavelength_sectors: f64,
@@ -77,7 +77,7 @@ impl IntensityIris {
         let params = IrisParams {
             rings: params.rings.max(1),
             sectors: params.sectors.max(2),
-            scales: params.scales.max(1),
+            scales: params.scales.clamp(1, 32),
             ..params
         };
         let filters = (0..params.scales).map(|s| log_gabor(&params, s)).collect();
@@ -168,30 +168,48 @@ impl PlaceDescriptor for IntensityIris {
     /// The fraction of differing bits among the cells occupied in both, minimised over the
     /// circular sector shifts (0.5, chance, where no cell is occupied in both).
     fn frame_distance(&self, a: &[f32], b: &[f32]) -> f64 {
-        let (rows, cols) = self.shape();
-        let rings = self.params.rings;
-        let bit_rows = rows - rings;
-        let at = |v: &[f32], r: usize, c: usize| v[r * cols + c] == 1.0;
+        let (rings, cols) = (self.params.rings, self.params.sectors);
+        let bits_per_cell = 2 * self.params.scales;
+        let (ca, cb) = (self.cell_codes(a), self.cell_codes(b));
         min_over_shifts(cols, |shift| {
-            let (mut differ, mut valid) = (0usize, 0usize);
+            let (mut differ, mut valid) = (0u32, 0usize);
             for ring in 0..rings {
-                for c in 0..cols {
-                    let cb = (c + shift) % cols;
-                    if !(at(a, bit_rows + ring, c) && at(b, bit_rows + ring, cb)) {
-                        continue;
-                    }
-                    valid += 1;
-                    for r in (ring..bit_rows).step_by(rings) {
-                        differ += usize::from(at(a, r, c) != at(b, r, cb));
+                let (ra, rb) =
+                    (&ca[ring * cols..(ring + 1) * cols], &cb[ring * cols..(ring + 1) * cols]);
+                let (head, tail) = rb.split_at(shift);
+                for (x, y) in ra.iter().zip(tail.iter().chain(head)) {
+                    if let (Some(x), Some(y)) = (x, y) {
+                        valid += 1;
+                        differ += (x ^ y).count_ones();
                     }
                 }
             }
             if valid == 0 {
                 0.5
             } else {
-                differ as f64 / (valid * (bit_rows / rings)) as f64
+                f64::from(differ) / (valid * bits_per_cell) as f64
             }
         })
+    }
+}
+
+impl IntensityIris {
+    /// Per polar cell (ring-major), its `2 * scales` bits packed into a word, `None` where the
+    /// cell is masked.
+    fn cell_codes(&self, v: &[f32]) -> Vec<Option<u64>> {
+        let (rings, cols) = (self.params.rings, self.params.sectors);
+        let bit_rows = 2 * self.params.scales * rings;
+        (0..rings * cols)
+            .map(|cell| {
+                let (ring, c) = (cell / cols, cell % cols);
+                (v[(bit_rows + ring) * cols + c] == 1.0).then(|| {
+                    (0..2 * self.params.scales).fold(0u64, |code, k| {
+                        let bit = v[(k * rings + ring) * cols + c] == 1.0;
+                        code | (u64::from(bit) << k)
+                    })
+                })
+            })
+            .collect()
     }
 }
 
