@@ -9,7 +9,8 @@
 //!      |           frame, keyframes, degeneracy                                  (this module)
 //!      v
 //!  bev             BEV intensity images of the local map around a keyframe   (this module)
-//!  descriptors     place-recognition descriptors of the BEV images                   (later)
+//!  descriptors     global place-recognition descriptors of the local map, single frame and
+//!                  sequence                                                     (this module)
 //!  features        local features for matching two vehicles' keyframes               (later)
 //!  relative_pose   the relative pose between two vehicles' keyframes (RANSAC), and the
 //!                  ego's indirect pose X_EN through the neighbour (eqs. 1-2)     (this module)
@@ -19,5 +20,6 @@
 
 pub mod bev;
 pub mod collaboration;
+pub mod descriptors;
 pub mod odometry;
 pub mod relative_pose;
