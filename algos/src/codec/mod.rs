@@ -11,6 +11,7 @@
 //! | 5 boxes | count u32, (x, y, yaw, length, width, score) f32 per box: 24 B |
 //! | 6 points | flag u8 (0 f32 x y z intensity: 16 B/point as KITTI .bin; 1 int16 x y z at 1 cm + u8 intensity: 7 B/point), stamp_ns u64, count u32, points |
 //! | 7 descriptors | count u32, dim u32, count x dim f32 |
+//! | 9 local features | descriptor type u8 (0 binary, 1 f32, 2 u8), width u16, position flag u8 (0 int16 at 1 cm, 1 f32), count u32, per keypoint x y, angle u16, response f32, scale f32, descriptor: 14 B + descriptor ([`local_features`](encode_local_features)) |
 //!
 //! Decoding never panics and never trusts a length: every count is checked against the bytes
 //! left, floats must be finite, trailing bytes are an error.
@@ -21,6 +22,7 @@
 mod boxes;
 mod bytes;
 mod features;
+mod local_features;
 mod mask;
 mod points;
 mod quant;
@@ -29,6 +31,7 @@ pub use boxes::{decode_boxes, encode_boxes};
 pub use boxes::{decode_descriptors, encode_descriptors};
 pub use bytes::{Reader, Writer};
 pub use features::{decode_features, encode_full_features, encode_sparse_features};
+pub use local_features::{decode_local_features, encode_local_features, FloatPrecision};
 pub use mask::{decode_mask, encode_mask};
 pub use points::{decode_points, encode_points, encode_points_quantized};
 pub use quant::{decode_quantized, encode_quantized};
@@ -46,6 +49,7 @@ pub const KIND_SPARSE_FEATURES: u8 = 4;
 pub const KIND_BOXES: u8 = 5;
 pub const KIND_POINTS: u8 = 6;
 pub const KIND_DESCRIPTORS: u8 = 7;
+pub const KIND_LOCAL_FEATURES: u8 = 9;
 
 /// Largest grid a message may declare (2^26 cells).
 pub const MAX_CELLS: u64 = 1 << 26;

@@ -10,10 +10,11 @@
 //!      v
 //!  bev             BEV intensity images of the local map around a keyframe   (this module)
 //!  descriptors     place-recognition descriptors of the BEV images                   (later)
-//!  features        local features for matching two vehicles' keyframes               (later)
+//!  features        local features of BEV images (orb, sift, bvft) and matchers   (this module)
 //!  relative_pose   the relative pose between two vehicles' keyframes                 (later)
 //!  backend         the pose graph over own odometry and inter-vehicle constraints   (later)
 //! ```
 
 pub mod bev;
+pub mod features;
 pub mod odometry;
