@@ -11,7 +11,7 @@
 //!  bev             BEV intensity images of the local map around a keyframe   (this module)
 //!  descriptors     global place-recognition descriptors of the local map, single frame and
 //!                  sequence                                                     (this module)
-//!  features        local features for matching two vehicles' keyframes               (later)
+//!  features        local features of BEV images (orb, sift, bvft) and matchers   (this module)
 //!  relative_pose   the relative pose between two vehicles' keyframes (RANSAC), and the
 //!                  ego's indirect pose X_EN through the neighbour (eqs. 1-2)     (this module)
 //!  backend         the pose graph over own odometry and inter-vehicle constraints   (later)
@@ -21,5 +21,6 @@
 pub mod bev;
 pub mod collaboration;
 pub mod descriptors;
+pub mod features;
 pub mod odometry;
 pub mod relative_pose;
