@@ -7,6 +7,8 @@
 use super::section::{from_section, SectionError};
 use serde::{Deserialize, Serialize};
 use slammot_algos::slam::collaboration::CollaborationPolicy;
+use slammot_algos::slam::features::MatcherKind;
+use slammot_algos::slam::relative_pose::RansacParams;
 
 /// `[cslam]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -37,6 +39,14 @@ pub struct CslamConfig {
     /// (the RANSAC covariance alone ignores the neighbour's own drift).
     pub inter_vehicle_sigma_floor_m: f64,
     pub inter_vehicle_sigma_yaw_floor_deg: f64,
+    /// Float local-feature descriptors go on the channel as one byte a value (`true`) or as
+    /// f32 (`false`); binary descriptors always go as they are.
+    pub float_descriptors_as_u8: bool,
+    /// `[cslam.matcher]`: how the ego matches a neighbour's local features with its own
+    /// (`kind = "brute-force"` or `"geometric-consistency"`, with their parameters).
+    pub matcher: MatcherKind,
+    /// `[cslam.ransac]`: the two-point RANSAC of the relative pose.
+    pub ransac: RansacParams,
 }
 
 impl Default for CslamConfig {
@@ -58,6 +68,9 @@ impl Default for CslamConfig {
             odometry_sigma_yaw_floor_deg: 0.01,
             inter_vehicle_sigma_floor_m: 0.2,
             inter_vehicle_sigma_yaw_floor_deg: 0.5,
+            float_descriptors_as_u8: true,
+            matcher: MatcherKind::default(),
+            ransac: RansacParams::default(),
         }
     }
 }
