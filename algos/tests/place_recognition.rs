@@ -161,6 +161,9 @@ fn a_street_driven_again_is_matched_sequence_to_sequence() {
     let seq = DescriptorKind::Sequence.build_sequence();
     let (db, queries) = (drive(&seq, &scene, &first, 0), drive(&seq, &scene, &again, 1000));
     assert_eq!((db.len(), queries.len()), (20, 20));
+    let bytes = encode_place(&queries[0]).unwrap_or_default();
+    assert_eq!(bytes.len(), 10 + 5 * 20 * 60 * 5 / 8, "5 frames of 6000 bits");
+    assert_eq!(decode_place(&bytes).as_ref(), Ok(&queries[0]));
     for (q, query) in queries.iter().enumerate() {
         let rank = ranking(&seq, query, &db);
         // A positive is within 10 m: the same sequence index, or its neighbour (4 m apart).

@@ -88,10 +88,12 @@ impl IntensityIris {
         &self.params
     }
 
-    /// The polar image: the brightest occupied pixel of each (ring, sector), 0 where none.
-    fn polar_image(&self, image: &BevImage) -> Vec<f64> {
+    /// The polar image: the brightest occupied pixel of each (ring, sector), 0 where none;
+    /// and whether any occupied pixel fell in each.
+    fn polar_image(&self, image: &BevImage) -> (Vec<f64>, Vec<bool>) {
         let p = &self.params;
         let mut polar = vec![0.0f64; p.rings * p.sectors];
+        let mut occupied = vec![false; p.rings * p.sectors];
         for (idx, (&px, &n)) in image.pixels.iter().zip(&image.counts).enumerate() {
             if n == 0 || !px.is_finite() {
                 continue;
@@ -100,9 +102,10 @@ impl IntensityIris {
             if let Some((r, s)) = polar_cell(x, y, p.rings, p.sectors, p.max_radius_m) {
                 let cell = &mut polar[r * p.sectors + s];
                 *cell = cell.max(f64::from(px));
+                occupied[r * p.sectors + s] = true;
             }
         }
-        polar
+        (polar, occupied)
     }
 }
 
@@ -141,7 +144,7 @@ impl PlaceDescriptor for IntensityIris {
 
     fn describe(&self, view: &PlaceView) -> Descriptor {
         let (rings, n) = (self.params.rings, self.params.sectors);
-        let polar = self.polar_image(view.image);
+        let (polar, occupied) = self.polar_image(view.image);
         let dft = Dft::new(n);
         let (rows, cols) = self.shape();
         let mut values = vec![0.0f32; rows * cols];
@@ -159,8 +162,8 @@ impl PlaceDescriptor for IntensityIris {
             }
         }
         let mask_row0 = 2 * self.params.scales * rings;
-        for (k, &v) in polar.iter().enumerate() {
-            values[mask_row0 * cols + k] = if v > 0.0 { 1.0 } else { 0.0 };
+        for (k, &o) in occupied.iter().enumerate() {
+            values[mask_row0 * cols + k] = f32::from(u8::from(o));
         }
         Descriptor { kind: self.kind(), frames: 1, rows, cols, values }
     }

@@ -32,9 +32,22 @@
 //!   (Milford and Wyeth, ICRA 2012) matches a window of frames instead of one; the frames'
 //!   descriptors are `intensity-iris` by default.
 //!
-//! A sequence descriptor is made by the caller from the single-frame descriptors of its last L
-//! keyframes: `let d = seq.describe(&view); history.push(d); seq.describe_sequence(&last_l)`;
-//! its distance is the mean of the frame distances, frame k against frame k.
+//! How the simulator uses them, per keyframe of a CAV:
+//! 1. push the keyframe (pose, deskewed points) into its [`KeyframeWindow`]; take
+//!    `points = window.points_around(&pose)` and `image = window.image_at(&pose, &params)`;
+//! 2. `frame = stage.describe(&PlaceView { image: &image, points: &points })`, kept in a
+//!    history of the CAV's keyframes;
+//! 3. for `sequence`, `seq.describe_sequence(&history)` stacks the last L frames (oldest
+//!    first; `None` until a frame exists); a single-frame kind sends `frame` itself;
+//! 4. the request carries [`crate::codec::encode_place`] of that descriptor (default sizes:
+//!    `scan-context` 4 810 B, `intensity-iris` 760 B, `sequence` of 5 iris frames 3 760 B);
+//!    a neighbour decodes it and ranks its own keyframes' descriptors of the same kind and
+//!    frame count by `distance`.
+//!
+//! A sequence's distance is the mean of the frame distances, frame k against frame k, so two
+//! sequences compare only when both have L frames.
+//!
+//! [`KeyframeWindow`]: crate::slam::bev::KeyframeWindow
 
 mod iris;
 mod polar;
