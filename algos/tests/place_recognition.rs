@@ -1,6 +1,6 @@
 //! Place recognition on ray-cast synthetic scenes: every descriptor retrieves a place seen
 //! again from a pose a couple of metres away with a large yaw, and a sequence of keyframes
-//! along a street is matched to the same street driven again.
+//! along a street is matched to the same street driven again, also where single frames fail.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -9,7 +9,7 @@ use slammot_algos::geometry::{Box3, OrientedBox, Pose2, Se3};
 use slammot_algos::perception::synthetic::{SceneBox, SyntheticLidar};
 use slammot_algos::slam::bev::{BevImage, BevParams, KeyframeWindow};
 use slammot_algos::slam::descriptors::{
-    Descriptor, DescriptorKind, PlaceDescriptor, PlaceView, SequenceDescriptor,
+    Descriptor, DescriptorKind, PlaceDescriptor, PlaceView, SequenceDescriptor, SequenceParams,
 };
 
 /// 32 x 720 rays, 80 m: a lighter sensor than OPV2V's, enough for the structure of a scene.
@@ -176,4 +176,29 @@ fn a_street_driven_again_is_matched_sequence_to_sequence() {
         );
         assert!(err_m < 10.0, "query {q} matched sequence {}", rank[0].0);
     }
+}
+
+/// Recall@1 (a positive within 10 m) of the keyframes 4 .. 24 of the street driven 1.5 m to
+/// the side of the first drive, by sequences of `frames` iris frames.
+fn street_recall(frames: usize) -> usize {
+    let scene = street();
+    let first: Vec<Pose2> = (0..24).map(|k| Pose2::new(4.0 * k as f64, -1.5, 0.0)).collect();
+    let again: Vec<Pose2> = (0..24).map(|k| Pose2::new(4.0 * k as f64 + 1.5, 0.0, 0.0)).collect();
+    let seq =
+        SequenceDescriptor::new(SequenceParams { inner: DescriptorKind::IntensityIris, frames });
+    let (db, queries) = (drive(&seq, &scene, &first, 0), drive(&seq, &scene, &again, 1000));
+    let skip = 5 - frames; // the same keyframes for every length
+    let hits = queries.iter().enumerate().skip(skip).filter(|(q, query)| {
+        let best = ranking(&seq, query, &db[skip..])[0].0 + skip;
+        (4.0 * (best as f64 - *q as f64) - 1.5).abs() < 10.0
+    });
+    hits.count()
+}
+
+#[test]
+fn matching_sequences_recognises_a_street_where_single_frames_fail() {
+    let (single, sequence) = (street_recall(1), street_recall(5));
+    eprintln!("recall@1 of 20 keyframes: single frames {single}, sequences of 5 {sequence}");
+    assert_eq!(sequence, 20, "every keyframe's sequence is matched");
+    assert!(single < sequence, "single frames {single} of 20");
 }
