@@ -137,13 +137,14 @@ fn log_gabor_field(raw: &Raster, p: &BvftParams) -> Field {
     let (mut vx, mut vy, mut energy) =
         (vec![0.0f64; cells], vec![0.0f64; cells], vec![0.0f64; cells]);
     let mut work = vec![(0.0, 0.0); n * n];
+    let radial: Vec<Vec<f64>> = (0..p.scales).map(|s| radial_gains(n, s, p)).collect();
     for o in 0..p.orientations {
         let theta = o as f64 * PI / p.orientations as f64;
+        let angular = angular_gains(n, theta, p);
         let mut amplitude = vec![0.0f64; cells];
-        for s in 0..p.scales {
-            let f0 = 1.0 / (p.min_wavelength_px * p.wavelength_mult.powi(s as i32));
+        for gains in &radial {
             for (i, w) in work.iter_mut().enumerate() {
-                let g = log_gabor(i / n, i % n, n, f0, theta, p);
+                let g = gains[i] * angular[i];
                 *w = (spectrum[i].0 * g, spectrum[i].1 * g);
             }
             fft2(&mut work, n, true);
@@ -169,20 +170,41 @@ fn log_gabor_field(raw: &Raster, p: &BvftParams) -> Field {
     Field { vx: to_raster(vx), vy: to_raster(vy), energy: to_raster(energy) }
 }
 
-/// The log-Gabor transfer function at frequency bin `(row, col)` of an `n x n` spectrum: a
-/// Gaussian on log frequency around `f0` times a Gaussian on the angle around `theta` (one
-/// side only, so the response is complex and its modulus the local energy).
-fn log_gabor(row: usize, col: usize, n: usize, f0: f64, theta: f64, p: &BvftParams) -> f64 {
+/// Signed frequency `(f_col, f_row)` of bin `i` of an `n x n` spectrum [cycles/px].
+fn frequency(i: usize, n: usize) -> (f64, f64) {
     let signed = |k: usize| if k < n / 2 { k as f64 } else { k as f64 - n as f64 } / n as f64;
-    let (fx, fy) = (signed(col), signed(row));
-    let f = (fx * fx + fy * fy).sqrt();
-    if f == 0.0 {
-        return 0.0;
-    }
-    let radial = (-(f / f0).ln().powi(2) / (2.0 * p.sigma_on_f.ln().powi(2))).exp();
-    let d = (fy.atan2(fx) - theta + PI).rem_euclid(2.0 * PI) - PI;
+    (signed(i % n), signed(i / n))
+}
+
+/// The log-Gabor radial gain of scale `s` per bin: a Gaussian on log frequency around
+/// `1 / wavelength`, 0 at DC.
+fn radial_gains(n: usize, s: usize, p: &BvftParams) -> Vec<f64> {
+    let f0 = 1.0 / (p.min_wavelength_px * p.wavelength_mult.powi(s as i32));
+    let denom = 2.0 * p.sigma_on_f.ln().powi(2);
+    (0..n * n)
+        .map(|i| {
+            let (fx, fy) = frequency(i, n);
+            let f = (fx * fx + fy * fy).sqrt();
+            if f == 0.0 {
+                0.0
+            } else {
+                (-(f / f0).ln().powi(2) / denom).exp()
+            }
+        })
+        .collect()
+}
+
+/// The angular gain of orientation `theta` per bin: a Gaussian on the angle of one side only,
+/// so the response is complex and its modulus the local energy.
+fn angular_gains(n: usize, theta: f64, p: &BvftParams) -> Vec<f64> {
     let sigma_theta = PI / p.orientations as f64 / 1.2;
-    radial * (-d * d / (2.0 * sigma_theta * sigma_theta)).exp()
+    (0..n * n)
+        .map(|i| {
+            let (fx, fy) = frequency(i, n);
+            let d = (fy.atan2(fx) - theta + PI).rem_euclid(2.0 * PI) - PI;
+            (-d * d / (2.0 * sigma_theta * sigma_theta)).exp()
+        })
+        .collect()
 }
 
 /// The patch's dominant axis from the orientation field, its sign from the intensity centroid

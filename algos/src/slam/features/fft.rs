@@ -1,4 +1,4 @@
-//! A radix-2 complex FFT, 1D in place and 2D over a square power-of-two grid (for the log-Gabor
+//! A radix-2 complex FFT, in place, 2D over a square power-of-two grid (for the log-Gabor
 //! filter bank of `bvft`).
 
 use std::f64::consts::PI;
@@ -6,8 +6,14 @@ use std::f64::consts::PI;
 /// A complex number `(re, im)`.
 pub(crate) type Complex = (f64, f64);
 
-/// In-place FFT of a power-of-two length; `inverse` divides by the length.
-pub(crate) fn fft(buf: &mut [Complex], inverse: bool) {
+/// `exp(-2 pi i k / n)` for `k < n / 2`.
+fn twiddles(n: usize) -> Vec<Complex> {
+    (0..n / 2).map(|k| (-2.0 * PI * k as f64 / n as f64).sin_cos()).map(|(s, c)| (c, s)).collect()
+}
+
+/// In-place FFT of a power-of-two length with the twiddle table of that length; `inverse`
+/// divides by the length.
+fn fft_with(buf: &mut [Complex], table: &[Complex], inverse: bool) {
     let n = buf.len();
     if n < 2 {
         return;
@@ -19,14 +25,13 @@ pub(crate) fn fft(buf: &mut [Complex], inverse: bool) {
             buf.swap(i, j);
         }
     }
-    let sign = if inverse { 1.0 } else { -1.0 };
     let mut len = 2;
     while len <= n {
-        let ang = sign * 2.0 * PI / len as f64;
-        let twiddles: Vec<Complex> =
-            (0..len / 2).map(|k| ((ang * k as f64).cos(), (ang * k as f64).sin())).collect();
+        let stride = n / len;
         for start in (0..n).step_by(len) {
-            for (k, &(wr, wi)) in twiddles.iter().enumerate() {
+            for k in 0..len / 2 {
+                let (wr, w) = table[k * stride];
+                let wi = if inverse { -w } else { w };
                 let (ar, ai) = buf[start + k];
                 let (br, bi) = buf[start + k + len / 2];
                 let (tr, ti) = (br * wr - bi * wi, br * wi + bi * wr);
@@ -45,15 +50,16 @@ pub(crate) fn fft(buf: &mut [Complex], inverse: bool) {
 
 /// In-place 2D FFT of an `n x n` row-major grid (`n` a power of two).
 pub(crate) fn fft2(grid: &mut [Complex], n: usize, inverse: bool) {
+    let table = twiddles(n);
     for row in grid.chunks_mut(n) {
-        fft(row, inverse);
+        fft_with(row, &table, inverse);
     }
     let mut col = vec![(0.0, 0.0); n];
     for c in 0..n {
         for r in 0..n {
             col[r] = grid[r * n + c];
         }
-        fft(&mut col, inverse);
+        fft_with(&mut col, &table, inverse);
         for r in 0..n {
             grid[r * n + c] = col[r];
         }
