@@ -14,7 +14,10 @@ use slammot_algos::slam::features::{
 };
 
 /// The second sensor's pose in the first one's frame: x, y [m], yaw [rad].
-const POSE: (f32, f32, f32) = (3.0, -2.0, 60.0 * std::f32::consts::PI / 180.0);
+type Pose = (f32, f32, f32);
+const POSE: Pose = (3.0, -2.0, 60.0 * std::f32::consts::PI / 180.0);
+/// A second, larger yaw.
+const POSE_B: Pose = (-4.0, 2.5, 150.0 * std::f32::consts::PI / 180.0);
 const TOLERANCE_M: f32 = 0.4;
 
 /// The scene's primitives in the first sensor's frame.
@@ -90,9 +93,9 @@ fn render(shapes: &[Shape], pose: (f32, f32, f32), seed: u64) -> BevImage {
 }
 
 /// A train keypoint (second image) in the first image's frame.
-fn to_first(p: [f32; 2]) -> [f32; 2] {
-    let (s, c) = POSE.2.sin_cos();
-    [c * p[0] - s * p[1] + POSE.0, s * p[0] + c * p[1] + POSE.1]
+fn to_first(pose: Pose, p: [f32; 2]) -> [f32; 2] {
+    let (s, c) = pose.2.sin_cos();
+    [c * p[0] - s * p[1] + pose.0, s * p[0] + c * p[1] + pose.1]
 }
 
 fn dist(a: [f32; 2], b: [f32; 2]) -> f32 {
@@ -106,8 +109,8 @@ struct Score {
     recall: f64,
 }
 
-fn score(q: &LocalFeatures, t: &LocalFeatures, matches: &[Match]) -> Score {
-    let tp: Vec<[f32; 2]> = t.keypoints.iter().map(|k| to_first([k.x_m, k.y_m])).collect();
+fn score(pose: Pose, q: &LocalFeatures, t: &LocalFeatures, matches: &[Match]) -> Score {
+    let tp: Vec<[f32; 2]> = t.keypoints.iter().map(|k| to_first(pose, [k.x_m, k.y_m])).collect();
     let qp = |i: usize| [q.keypoints[i].x_m, q.keypoints[i].y_m];
     let correct = matches
         .iter()
@@ -123,14 +126,16 @@ fn score(q: &LocalFeatures, t: &LocalFeatures, matches: &[Match]) -> Score {
     }
 }
 
-fn images() -> (BevImage, BevImage) {
+fn images(pose: Pose) -> (BevImage, BevImage) {
     let shapes = scene();
-    (render(&shapes, (0.0, 0.0, 0.0), 1), render(&shapes, POSE, 2))
+    (render(&shapes, (0.0, 0.0, 0.0), 1), render(&shapes, pose, 2))
 }
 
-/// (extractor, lowest brute-force precision, lowest correct brute-force matches). Measured on
-/// this scene: orb 0.838 / 57, sift 0.703 / 26, bvft 0.855 / 71; geometric consistency raises
-/// them to 0.938 / 60, 0.966 / 28, 0.963 / 78 (see the test output).
+/// (extractor, lowest brute-force precision, lowest correct brute-force matches), for both
+/// poses. Measured (brute force -> geometric consistency, precision / correct):
+/// at 60 deg: orb 0.838 / 57 -> 0.938 / 60, sift 0.703 / 26 -> 0.966 / 28,
+/// bvft 0.855 / 71 -> 0.963 / 78; at 150 deg: orb 0.875 / 49 -> 0.962 / 50,
+/// sift 0.706 / 24 -> 0.926 / 25, bvft 0.838 / 67 -> 0.949 / 74 (see the test output).
 const BOUNDS: [(ExtractorKind, f64, usize); 3] = [
     (ExtractorKind::Orb, 0.75, 45),
     (ExtractorKind::Sift, 0.6, 20),
@@ -139,7 +144,16 @@ const BOUNDS: [(ExtractorKind, f64, usize); 3] = [
 
 #[test]
 fn matches_are_mostly_correct_and_geometry_raises_precision() {
-    let (ego, other) = images();
+    check_pose(POSE);
+}
+
+#[test]
+fn matches_are_mostly_correct_at_150_degrees_too() {
+    check_pose(POSE_B);
+}
+
+fn check_pose(pose: Pose) {
+    let (ego, other) = images(pose);
     let bf = MatcherKind::BruteForce(BruteForceParams::default()).build();
     let gc = MatcherKind::GeometricConsistency(GeometricParams::default()).build();
     let mut failed = Vec::new();
@@ -147,11 +161,11 @@ fn matches_are_mostly_correct_and_geometry_raises_precision() {
     for (kind, min_precision, min_correct) in BOUNDS {
         let e = kind.build();
         let (q, t) = (e.extract(&ego), e.extract(&other));
-        let b = score(&q, &t, &bf.matches(&q, &t));
-        let g = score(&q, &t, &gc.matches(&q, &t));
+        let b = score(pose, &q, &t, &bf.matches(&q, &t));
+        let g = score(pose, &q, &t, &gc.matches(&q, &t));
         println!(
-            "{:5} keypoints {:3}/{:3} | brute-force {:3} matches {:3} correct precision {:.3} recall {:.3} | geometric {:3} matches {:3} correct precision {:.3} recall {:.3}",
-            kind.name(), q.len(), t.len(), b.matches, b.correct, b.precision, b.recall,
+            "yaw {:3.0} deg {:5} keypoints {:3}/{:3} | brute-force {:3} matches {:3} correct precision {:.3} recall {:.3} | geometric {:3} matches {:3} correct precision {:.3} recall {:.3}",
+            pose.2.to_degrees(), kind.name(), q.len(), t.len(), b.matches, b.correct, b.precision, b.recall,
             g.matches, g.correct, g.precision, g.recall
         );
         let ok = b.precision >= min_precision
@@ -174,7 +188,7 @@ fn matches_are_mostly_correct_and_geometry_raises_precision() {
 
 #[test]
 fn features_are_bit_identical_twice_and_survive_the_codec() {
-    let (ego, _) = images();
+    let (ego, _) = images(POSE);
     for kind in ExtractorKind::ALL {
         let e = kind.build();
         let (a, b) = (e.extract(&ego), e.extract(&ego));
@@ -198,7 +212,7 @@ fn features_are_bit_identical_twice_and_survive_the_codec() {
 #[test]
 fn an_empty_image_gives_no_keypoints_and_no_matches() {
     let empty = BevImage::from_points(&BevParams::default(), std::iter::empty());
-    let (ego, _) = images();
+    let (ego, _) = images(POSE);
     for kind in ExtractorKind::ALL {
         let e = kind.build();
         let (none, some) = (e.extract(&empty), e.extract(&ego));

@@ -90,3 +90,18 @@ fn a_set_matches_itself_and_mismatched_types_give_nothing() {
         assert!(m.matches(&none, &orb).is_empty() && m.matches(&orb, &none).is_empty());
     }
 }
+
+#[test]
+fn ratio_test_and_mutual_check_are_switchable() {
+    let img = blocks();
+    let f = ExtractorKind::Bvft.build().extract(&img);
+    let all =
+        BruteForceMatcher::new(BruteForceParams { ratio: None, mutual: false }).matches(&f, &f);
+    assert_eq!(all.len(), f.len(), "every query keeps its best");
+    let strict = BruteForceMatcher::default().matches(&f, &f);
+    assert!(strict.len() <= all.len());
+    let mut trains: Vec<u32> = strict.iter().map(|m| m.train).collect();
+    trains.sort_unstable();
+    trains.dedup();
+    assert_eq!(trains.len(), strict.len(), "mutual: each train keypoint once");
+}
