@@ -12,8 +12,10 @@
 //!  descriptors     place-recognition descriptors of the BEV images                   (later)
 //!  features        local features for matching two vehicles' keyframes               (later)
 //!  relative_pose   the relative pose between two vehicles' keyframes                 (later)
-//!  backend         the pose graph over own odometry and inter-vehicle constraints   (later)
+//!  backend         the pose graph over own odometry and inter-vehicle constraints,
+//!                  solved after every keyframe                               (this module)
 //! ```
 
+pub mod backend;
 pub mod bev;
 pub mod odometry;
