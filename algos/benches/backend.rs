@@ -23,7 +23,7 @@ fn info(sigma: [f64; 3]) -> Information {
 
 fn truth(k: usize) -> Pose2 {
     (1..=k).fold(Pose2::IDENTITY, |p, i| {
-        let turn = if i % (LAP / 4) == 0 { std::f64::consts::FRAC_PI_2 } else { 0.0 };
+        let turn = if i.is_multiple_of(LAP / 4) { std::f64::consts::FRAC_PI_2 } else { 0.0 };
         p.compose(&Pose2::new(1.0, 0.0, turn))
     })
 }
@@ -34,13 +34,13 @@ fn keyframe_factors(k: usize, poses: &[Pose2]) -> Vec<Factor> {
     let mut f: Vec<Factor> =
         vec![BetweenFactor::new(k as u32 - 1, k as u32, poses[k - 1].between(&poses[k]), odom)
             .into()];
-    if k >= LAP && k % (LAP / 4) == 0 {
+    if k >= LAP && k.is_multiple_of(LAP / 4) {
         f.push(
             BetweenFactor::new(k as u32, (k - LAP) as u32, poses[k].between(&poses[k - LAP]), odom)
                 .into(),
         );
     }
-    if k % 25 == 0 {
+    if k.is_multiple_of(25) {
         f.push(InterVehicleFactor::new(k as u32, poses[k], info([0.3, 0.3, 0.02])).into());
     }
     f

@@ -50,7 +50,7 @@ fn test_graph(poses: usize) -> Result<PoseGraph, String> {
     let mut rng = ChaCha8Rng::seed_from_u64(2024);
     let mut truth = vec![Pose2::IDENTITY];
     for k in 1..poses {
-        let turn = if k % (LAP / 4) == 0 { std::f64::consts::FRAC_PI_2 } else { 0.0 };
+        let turn = if k.is_multiple_of(LAP / 4) { std::f64::consts::FRAC_PI_2 } else { 0.0 };
         truth.push(truth[k - 1].compose(&Pose2::new(1.0, 0.0, turn)));
     }
     let mut g = PoseGraph::new();
@@ -63,12 +63,12 @@ fn test_graph(poses: usize) -> Result<PoseGraph, String> {
         estimate = estimate.compose(&z);
         g.add_variable(estimate);
         factors.push(BetweenFactor::new(k as u32 - 1, k as u32, z, info(odom_sigma)).into());
-        if k >= LAP && k % (LAP / 4) == 0 {
+        if k >= LAP && k.is_multiple_of(LAP / 4) {
             let z = truth[k].between(&truth[k - LAP]).plus(&sample(&odom_noise, &mut rng));
             factors
                 .push(BetweenFactor::new(k as u32, (k - LAP) as u32, z, info(odom_sigma)).into());
         }
-        if k % 25 == 0 {
+        if k.is_multiple_of(25) {
             let x_en = truth[k].plus(&sample(&iv_noise, &mut rng));
             factors.push(InterVehicleFactor::new(k as u32, x_en, info(iv_sigma)).into());
         }

@@ -34,7 +34,7 @@ struct Loop {
 fn noisy_loop(side: usize, seed: u64) -> Loop {
     let mut truth = vec![Pose2::IDENTITY];
     for k in 1..4 * side {
-        let turn = if k % side == 0 { std::f64::consts::FRAC_PI_2 } else { 0.0 };
+        let turn = if k.is_multiple_of(side) { std::f64::consts::FRAC_PI_2 } else { 0.0 };
         truth.push(truth[k - 1].compose(&Pose2::new(1.0, 0.0, turn)));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
