@@ -3,6 +3,9 @@
 //!   `slammot sweep --no-reuse` (every run from scratch) write byte-identical `results.csv` and
 //!   per-run files (odometry included) on the golden sweep (the bundled intersection cut to 2 s: none, full, ce at
 //!   two budgets, ideal and 802.11p radio);
+//! - the same holds for the cooperative SLAM stage, whose keyframe products (BEV images,
+//!   descriptors, local features) are shared too, over its `none`, `pr-top1` and `all-raw`
+//!   policies;
 //! - the run seed, not `scenario.seed`, drives the traffic: `--seed 7` and `--seed 8` give
 //!   different `ground_truth.csv` on the bundled intersection.
 
@@ -18,9 +21,13 @@ fn root() -> PathBuf {
 }
 
 fn sweep(out: &Path, extra: &[&str]) -> Result<String, BoxError> {
+    sweep_of(&root().join("tests/data/golden_sweep.toml"), out, extra)
+}
+
+fn sweep_of(scenario: &Path, out: &Path, extra: &[&str]) -> Result<String, BoxError> {
     let o = Command::new(env!("CARGO_BIN_EXE_slammot"))
         .arg("sweep")
-        .arg(root().join("tests/data/golden_sweep.toml"))
+        .arg(scenario)
         .arg("--out")
         .arg(out)
         .args(["--jobs", "2", "--quiet"])
@@ -65,6 +72,53 @@ fn shared_local_products_give_the_results_of_runs_from_scratch() -> Result<(), B
         }
     }
     assert_eq!(compared, 8 * 6, "every run of the golden sweep compared");
+    Ok(())
+}
+
+/// The golden scene swept over the cooperative SLAM policies (fast stages: single-frame
+/// descriptors, `orb` features, a query every 200 ms), perception alone, ideal radio (on
+/// 802.11p no keyframe cloud of `all-raw`, about 0.9 MB, arrives within the 2 s).
+fn cslam_sweep_file(dir: &Path) -> Result<PathBuf, BoxError> {
+    let text = std::fs::read_to_string(root().join("tests/data/golden_sweep.toml"))?;
+    let mut text = text.split("\n[sweep]").next().ok_or("no sweep")?.to_string();
+    text = text
+        .replace("policy = \"ce\"", "policy = \"none\"")
+        .replace("model = \"80211p\"", "model = \"ideal\"");
+    text.push_str(
+        "\n[slam.place]\ndescriptor = \"intensity-iris\"\nlocal_features = \"orb\"\n\
+         \n[cslam]\nquery_period_ms = 200.0\n\
+         \n[sweep]\nseeds = [1]\n[sweep.grid]\n\"cslam.policy\" = [\"none\", \"pr-top1\", \"all-raw\"]\n",
+    );
+    let path = dir.join("cslam_sweep.toml");
+    std::fs::write(&path, text)?;
+    Ok(path)
+}
+
+#[test]
+fn shared_keyframe_products_give_the_cooperative_slam_of_runs_from_scratch() -> Result<(), BoxError>
+{
+    let tmp = tempfile::tempdir()?;
+    let file = cslam_sweep_file(tmp.path())?;
+    let (reuse, scratch) = (tmp.path().join("reuse"), tmp.path().join("scratch"));
+    sweep_of(&file, &reuse, &[])?;
+    sweep_of(&file, &scratch, &["--no-reuse"])?;
+    let a = std::fs::read(reuse.join("results.csv"))?;
+    assert_eq!(a, std::fs::read(scratch.join("results.csv"))?, "results.csv differs");
+    let mut attempts = 0;
+    for run in std::fs::read_dir(reuse.join("runs"))? {
+        let run = run?.path();
+        let name = run.file_name().ok_or("run folder")?;
+        for f in ["metrics.csv", "cslam.csv", "tum/cav_w_cslam.txt", "cslam_attempts.csv"] {
+            let (mine, other) = (run.join(f), scratch.join("runs").join(name).join(f));
+            if f == "cslam_attempts.csv" && !mine.exists() {
+                assert!(!other.exists(), "{}", other.display());
+                continue;
+            }
+            attempts += usize::from(f == "cslam_attempts.csv");
+            assert_eq!(std::fs::read(&mine)?, std::fs::read(&other)?, "{}", other.display());
+        }
+    }
+    assert_eq!(attempts, 2, "pr-top1 and all-raw made attempts");
     Ok(())
 }
 

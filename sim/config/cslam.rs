@@ -28,17 +28,25 @@ pub struct CslamConfig {
     pub max_descriptor_distance: Option<f64>,
     /// Which CAVs run the cooperative back end as ego: `["all"]` or CAV names.
     pub egos: Vec<String>,
-    /// Odometry factor noise between keyframes: translation standard deviation in percent of
-    /// the distance driven, and a floor [m].
-    pub odometry_sigma_pct: f64,
+    /// Odometry drift the pose graph assumes: translation in percent of the distance and yaw
+    /// per metre, reached over `odometry_drift_horizon_m` by a random walk, so a keyframe step
+    /// of `d` metres has `sigma = rate * sqrt(d * horizon)` (floored).
+    pub odometry_drift_pct: f64,
+    pub odometry_yaw_drift_deg_per_m: f64,
+    pub odometry_drift_horizon_m: f64,
+    /// Floors of the odometry factor's standard deviations [m], [deg].
     pub odometry_sigma_floor_m: f64,
-    /// Odometry factor yaw noise per metre driven, and a floor [deg].
-    pub odometry_sigma_yaw_deg_per_m: f64,
     pub odometry_sigma_yaw_floor_deg: f64,
     /// Floors of the inter-vehicle factor's standard deviations on x, y [m] and yaw [deg]
     /// (the RANSAC covariance alone ignores the neighbour's own drift).
     pub inter_vehicle_sigma_floor_m: f64,
     pub inter_vehicle_sigma_yaw_floor_deg: f64,
+    /// Descriptor policies: after an accepted relative pose, the ego also asks that neighbour
+    /// for its latest keyframe at every later exchange, until an attempt with it fails (the
+    /// paper's "the determined neighbouring vehicle continuously shares its local features and
+    /// pose"). Without it, a neighbour's first constraint only sets its map anchor, and later
+    /// queries may choose others.
+    pub follow_partner: bool,
     /// Float local-feature descriptors go on the channel as one byte a value (`true`) or as
     /// f32 (`false`); binary descriptors always go as they are.
     pub float_descriptors_as_u8: bool,
@@ -50,10 +58,10 @@ pub struct CslamConfig {
 }
 
 impl Default for CslamConfig {
-    /// Odometry noise of 1 % of the distance and 0.01 deg/m: the order of the translation and
+    /// Odometry drift of 1 % and 0.005 deg/m over 100 m: the order of the translation and
     /// rotation errors LiDAR odometry of the LOAM family shows on the KITTI odometry benchmark
-    /// (LOAM 0.55-1 %, about 0.0013-0.003 deg/m), taken wider as our own stages drift more; a
-    /// prior, not fitted to any result here.
+    /// (LOAM about 0.55-1 % and 0.0013-0.003 deg/m over 100-800 m segments), the rotation taken
+    /// wider as our own stages drift more; a prior, not fitted to any result here.
     fn default() -> Self {
         Self {
             policy: CollaborationPolicy::None,
@@ -62,12 +70,14 @@ impl Default for CslamConfig {
             reply_wait_ms: 50.0,
             max_descriptor_distance: None,
             egos: vec!["all".into()],
-            odometry_sigma_pct: 1.0,
+            odometry_drift_pct: 1.0,
+            odometry_yaw_drift_deg_per_m: 0.005,
+            odometry_drift_horizon_m: 100.0,
             odometry_sigma_floor_m: 0.01,
-            odometry_sigma_yaw_deg_per_m: 0.01,
             odometry_sigma_yaw_floor_deg: 0.01,
             inter_vehicle_sigma_floor_m: 0.2,
             inter_vehicle_sigma_yaw_floor_deg: 0.5,
+            follow_partner: true,
             float_descriptors_as_u8: true,
             matcher: MatcherKind::default(),
             ransac: RansacParams::default(),
@@ -103,36 +113,24 @@ impl CslamConfig {
         if let Some(d) = c.max_descriptor_distance {
             check_range("max_descriptor_distance", d, 0.0, f64::MAX, "")?;
         }
-        check_range("odometry_sigma_pct", c.odometry_sigma_pct, 0.0, 100.0, "%")?;
-        check_range("odometry_sigma_floor_m", c.odometry_sigma_floor_m, 1e-6, 100.0, "m")?;
-        check_range(
-            "odometry_sigma_yaw_deg_per_m",
-            c.odometry_sigma_yaw_deg_per_m,
-            0.0,
-            10.0,
-            "deg/m",
-        )?;
-        check_range(
-            "odometry_sigma_yaw_floor_deg",
-            c.odometry_sigma_yaw_floor_deg,
-            1e-6,
-            90.0,
-            "deg",
-        )?;
-        check_range(
-            "inter_vehicle_sigma_floor_m",
-            c.inter_vehicle_sigma_floor_m,
-            1e-6,
-            100.0,
-            "m",
-        )?;
-        check_range(
-            "inter_vehicle_sigma_yaw_floor_deg",
-            c.inter_vehicle_sigma_yaw_floor_deg,
-            1e-6,
-            90.0,
-            "deg",
-        )?;
+        let ranges = [
+            ("odometry_drift_pct", c.odometry_drift_pct, 0.0, 100.0, "%"),
+            ("odometry_yaw_drift_deg_per_m", c.odometry_yaw_drift_deg_per_m, 0.0, 10.0, "deg/m"),
+            ("odometry_drift_horizon_m", c.odometry_drift_horizon_m, 1.0, 1e5, "m"),
+            ("odometry_sigma_floor_m", c.odometry_sigma_floor_m, 1e-6, 100.0, "m"),
+            ("odometry_sigma_yaw_floor_deg", c.odometry_sigma_yaw_floor_deg, 1e-6, 90.0, "deg"),
+            ("inter_vehicle_sigma_floor_m", c.inter_vehicle_sigma_floor_m, 1e-6, 100.0, "m"),
+            (
+                "inter_vehicle_sigma_yaw_floor_deg",
+                c.inter_vehicle_sigma_yaw_floor_deg,
+                1e-6,
+                90.0,
+                "deg",
+            ),
+        ];
+        for (key, v, lo, hi, unit) in ranges {
+            check_range(key, v, lo, hi, unit)?;
+        }
         if c.egos.is_empty() {
             return Err(SectionError::new(
                 "cslam.egos",

@@ -57,7 +57,10 @@ impl Default for PlaceConfig {
             descriptor: DescriptorKind::default(),
             local_features: ExtractorKind::default(),
             keyframe_window: 5,
-            bev: BevParams::default(),
+            // The road surface left out by a 0.3 m clearance over each cell's lowest point
+            // (measured on the bundled intersection: with the road in, accepted relative poses
+            // were the identity, matched on sensor-centred ground arcs).
+            bev: BevParams { ground_clearance_m: 0.3, ..BevParams::default() },
         }
     }
 }
@@ -71,12 +74,19 @@ impl PlaceConfig {
             ));
         }
         let b = &self.bev;
-        let bad = |key: &str, msg: String| Err(SectionError::new(format!("slam.place.bev.{key}"), msg));
+        let bad =
+            |key: &str, msg: String| Err(SectionError::new(format!("slam.place.bev.{key}"), msg));
         if !(b.resolution_m.is_finite() && (0.05..=5.0).contains(&b.resolution_m)) {
-            return bad("resolution_m", format!("must be within 0.05..=5 m, got {}", b.resolution_m));
+            return bad(
+                "resolution_m",
+                format!("must be within 0.05..=5 m, got {}", b.resolution_m),
+            );
         }
         if !(b.half_extent_m.is_finite() && (5.0..=200.0).contains(&b.half_extent_m)) {
-            return bad("half_extent_m", format!("must be within 5..=200 m, got {}", b.half_extent_m));
+            return bad(
+                "half_extent_m",
+                format!("must be within 5..=200 m, got {}", b.half_extent_m),
+            );
         }
         if (2.0 * b.half_extent_m / b.resolution_m) > 2000.0 {
             return bad(
@@ -88,7 +98,10 @@ impl PlaceConfig {
             );
         }
         if !(b.min_z_m.is_finite() && b.max_z_m.is_finite() && b.min_z_m < b.max_z_m) {
-            return bad("min_z_m", format!("must be below max_z_m, got {} and {}", b.min_z_m, b.max_z_m));
+            return bad(
+                "min_z_m",
+                format!("must be below max_z_m, got {} and {}", b.min_z_m, b.max_z_m),
+            );
         }
         Ok(())
     }

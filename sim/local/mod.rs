@@ -109,7 +109,8 @@ impl LocalProducts {
         let layout = lidar_layout(scn)?;
         let odometry =
             scn.slam.odometry.map(|kind| Arc::new(OdometryMemo::new(kind, cavs, &layout, retain)));
-        let place = odometry.as_ref().map(|_| Arc::new(PlaceMemo::new(&scn.slam.place, cavs, retain)));
+        let place =
+            odometry.as_ref().map(|_| Arc::new(PlaceMemo::new(&scn.slam.place, cavs, retain)));
         Ok(Self { seed, world, index, sweeps, front_ends, drift, odometry, place })
     }
 

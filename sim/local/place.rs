@@ -105,7 +105,11 @@ pub struct PlaceMemo {
 }
 
 /// The points of `cloud` moved to its stamp with the motion from `last` to `est`.
-fn deskewed(cloud: &PointCloud, last: Option<&OdometryEstimate>, est: &OdometryEstimate) -> Vec<[f32; 4]> {
+fn deskewed(
+    cloud: &PointCloud,
+    last: Option<&OdometryEstimate>,
+    est: &OdometryEstimate,
+) -> Vec<[f32; 4]> {
     let twist = match last {
         Some(l) if est.stamp_ns > l.stamp_ns => {
             twist_of(&l.pose.between(&est.pose), (est.stamp_ns - l.stamp_ns) as f64 * 1e-9)
@@ -140,7 +144,12 @@ impl PlaceMemo {
     /// The keyframe data of CAV `cav`'s estimate `est` of `cloud` (every estimate must be
     /// offered, in stamp order): `None` when it is not a keyframe, the CAV is unknown, or the
     /// stamp is asked out of order and was not kept.
-    pub fn get(&self, cav: u32, est: &OdometryEstimate, cloud: &PointCloud) -> Option<KeyframeData> {
+    pub fn get(
+        &self,
+        cav: u32,
+        est: &OdometryEstimate,
+        cloud: &PointCloud,
+    ) -> Option<KeyframeData> {
         let mut t = self.trackers.get(cav as usize)?.lock().unwrap_or_else(|e| e.into_inner());
         if let Ok(i) = t.keyframes.binary_search_by_key(&est.stamp_ns, |k| k.product.stamp_ns) {
             return Some(t.keyframes[i].clone());
@@ -182,7 +191,10 @@ impl PlaceMemo {
             .iter()
             .map(|t| {
                 let t = t.lock().unwrap_or_else(|e| e.into_inner());
-                t.keyframes.iter().map(|k| k.cloud.len() * 16 + k.product.features.len() * 64).sum::<usize>()
+                t.keyframes
+                    .iter()
+                    .map(|k| k.cloud.len() * 16 + k.product.features.len() * 64)
+                    .sum::<usize>()
             })
             .sum()
     }

@@ -42,6 +42,7 @@ impl Sim<'_> {
                 Estimate::Pose(p) => self.odometry_log.record(cav, *p),
                 Estimate::CooperativePose(p) => self.cslam_log.record(cav, *p),
                 Estimate::InterVehicle(e) => self.evaluate_inter_vehicle(cav, *e),
+                Estimate::PlaceDistances(d) => self.inter_vehicle_log.place.push((cav, *d)),
             }
         }
     }

@@ -21,6 +21,7 @@ impl Sim<'_> {
         self.eval.add_metrics(&mut m, (self.end.0 / self.eval_frame_ns()) as u32);
         self.odometry_metrics(&mut m);
         self.inter_vehicle_metrics(&mut m);
+        self.place_recognition_metrics(&mut m);
         for kind in MessageKind::ALL {
             let Some(o) = self.outcomes.kinds.get(&(kind as u64)) else { continue };
             if o.messages_offered == 0 {
@@ -95,6 +96,9 @@ impl Sim<'_> {
             if let Some(csv) = self.trajectory_csv(log) {
                 write_file(dir, file, csv.as_bytes())?;
             }
+        }
+        if let Some(csv) = self.inter_vehicle_csv() {
+            write_file(dir, "cslam_attempts.csv", csv.as_bytes())?;
         }
         self.write_exports(dir)?;
         if self.scn.output.run_plots {

@@ -16,7 +16,7 @@ pub fn scenario(c: &mut Checks, r: &RawScenario, file_name: &str) -> Scenario {
     let meta = meta(c, &r.scenario);
     let world = super::validate_world::world(c, &r.world);
     let traffic = traffic(c, &r.traffic, &world);
-    Scenario {
+    let s = Scenario {
         file_name: file_name.to_string(),
         scenario: meta,
         world,
@@ -30,7 +30,17 @@ pub fn scenario(c: &mut Checks, r: &RawScenario, file_name: &str) -> Scenario {
         cslam: section(c, crate::config::CslamConfig::from_table(&r.cslam)),
         tracking: section(c, crate::config::TrackingConfig::from_table(&r.tracking)),
         sweep: r.sweep.clone(),
+    };
+    if s.cslam.cooperates() && s.slam.odometry.is_none() {
+        c.fail(
+            "cslam.policy",
+            format!(
+                "'{}' needs every CAV's own odometry: set [slam] odometry (icp or feature)",
+                s.cslam.policy.name()
+            ),
+        );
     }
+    s
 }
 
 fn meta(c: &mut Checks, m: &RawMeta) -> ScenarioMeta {

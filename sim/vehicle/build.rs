@@ -2,8 +2,8 @@
 //! the simulator's grid, the fusion, its pose source with its own random stream, and whether
 //! it evaluates as ego.
 
-use super::local::LocalStages;
 use super::cslam::CooperativeSlam;
+use super::local::LocalStages;
 use super::odometry::LocalOdometry;
 use super::perception::{state::PerceptionState, CooperativePerception};
 use super::VehicleStack;

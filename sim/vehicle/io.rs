@@ -101,6 +101,18 @@ pub enum Estimate {
     CooperativePose(Box<OdometryEstimate>),
     /// One inter-vehicle relative pose attempt of an ego (cooperative SLAM).
     InterVehicle(Box<InterVehicleEstimate>),
+    /// A neighbour's descriptor distances of all its keyframes to one ego query (what its
+    /// reply chose the best of), for the place-recognition metrics.
+    PlaceDistances(Box<PlaceDistances>),
+}
+
+/// The distances a neighbour computed for one descriptor query.
+#[derive(Debug, Clone)]
+pub struct PlaceDistances {
+    pub ego: u32,
+    pub query_stamp_ns: u64,
+    /// `(keyframe stamp, distance)` of every keyframe of the neighbour that had a descriptor.
+    pub candidates: Vec<(u64, f64)>,
 }
 
 /// An ego's attempt at the relative pose of a neighbour's keyframe, with what the evaluation

@@ -35,6 +35,7 @@ pub enum CollaborationPolicy {
     /// The neighbours cooperative perception selected for its last fused frame (CE-2).
     PerceptionSelected,
     /// One replying neighbour at random: the control of `pr-top1` (same messages, no choice).
+    #[serde(rename = "random-1")]
     Random1,
 }
 
@@ -134,6 +135,16 @@ mod tests {
 
     fn ids(v: &[SimilarityReply]) -> Vec<u32> {
         v.iter().map(|r| r.from).collect()
+    }
+
+    #[test]
+    fn every_policy_reads_back_by_its_name() {
+        use serde::de::{value::StrDeserializer, IntoDeserializer};
+        for p in CollaborationPolicy::ALL {
+            let de: StrDeserializer<'_, serde::de::value::Error> = p.name().into_deserializer();
+            let v: CollaborationPolicy = Deserialize::deserialize(de).expect("its name parses");
+            assert_eq!(v, p);
+        }
     }
 
     #[test]

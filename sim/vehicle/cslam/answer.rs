@@ -4,7 +4,7 @@
 use super::CooperativeSlam;
 use crate::protocol::slam::{self, FrameRef, SlamPrefix, Wanted, LATEST};
 use crate::protocol::MessageKind;
-use crate::vehicle::io::Outgoing;
+use crate::vehicle::io::{Estimate, Outgoing, PlaceDistances, StackOutput};
 use slammot_algos::codec::{self, FloatPrecision};
 use slammot_algos::{LidarPoint, PointCloud, Pose3, Se3};
 
@@ -23,26 +23,39 @@ impl CooperativeSlam {
         ego: u32,
         prefix: SlamPrefix,
         body: &[u8],
-    ) -> Result<Vec<Outgoing>, String> {
-        let Some(place) = &self.place else { return Ok(Vec::new()) };
+    ) -> Result<StackOutput, String> {
+        let mut out = StackOutput::default();
+        let Some(place) = &self.place else { return Ok(out) };
         let query = codec::decode_place(body).map_err(|e| e.to_string())?;
-        let mut best: Option<(u64, f64)> = None;
-        for k in &self.keyframes {
-            let Some(seq) = &k.sequence else { continue };
-            let d = place.stages.descriptor.distance(&query, seq);
-            if d.is_finite() && best.is_none_or(|(_, b)| d <= b) {
-                best = Some((k.product.stamp_ns, d));
+        let candidates: Vec<(u64, f64)> = (self.keyframes.iter())
+            .filter_map(|k| {
+                let seq = k.sequence.as_ref()?;
+                Some((k.product.stamp_ns, place.stages.descriptor.distance(&query, seq)))
+            })
+            .filter(|(_, d)| d.is_finite())
+            .collect();
+        let best = candidates.iter().copied().fold(None, |best: Option<(u64, f64)>, (s, d)| {
+            if best.is_none_or(|(_, b)| d <= b) {
+                Some((s, d))
+            } else {
+                best
             }
-        }
-        let Some((frame_stamp_ns, distance)) = best else { return Ok(Vec::new()) };
+        });
+        let Some((frame_stamp_ns, distance)) = best else { return Ok(out) };
         let p = SlamPrefix { target: ego, query_stamp_ns: prefix.query_stamp_ns };
-        Ok(vec![Outgoing {
+        out.messages.push(Outgoing {
             to: Some(ego),
             kind: MessageKind::DescriptorReply,
             stamp_ns: frame_stamp_ns,
             payload: slam::encode_reply(&p, frame_stamp_ns, distance),
             cells: 0,
-        }])
+        });
+        out.estimates.push(Estimate::PlaceDistances(Box::new(PlaceDistances {
+            ego,
+            query_stamp_ns: prefix.query_stamp_ns,
+            candidates,
+        })));
+        Ok(out)
     }
 
     /// A request from `ego` for keyframe `frame_stamp_ns` ([`LATEST`]): its local features,
@@ -77,7 +90,8 @@ impl CooperativeSlam {
                 (MessageKind::LocalFeatures, f.stamp_ns, slam::encode_frame(&p, &f, &features))
             }
             Wanted::Cloud => {
-                let Some((stamp, pose, points)) = &self.latest_cloud else { return Ok(Vec::new()) };
+                let Some(latest) = &self.latest_cloud else { return Ok(Vec::new()) };
+                let (stamp, pose, points) = (&latest.stamp_ns, &latest.pose, &latest.points);
                 let cloud = PointCloud {
                     stamp_ns: *stamp,
                     points: points

@@ -40,10 +40,8 @@ impl CooperativeSlam {
         };
         let distance = q.replies.iter().find(|r| r.from == from).map(|r| r.distance);
         let est = self.attempt(from, &q.keyframe.features, q.keyframe.stamp_ns, &frame, &train);
-        out.estimates.push(Estimate::InterVehicle(Box::new(InterVehicleEstimate {
-            distance,
-            ..est
-        })));
+        out.estimates
+            .push(Estimate::InterVehicle(Box::new(InterVehicleEstimate { distance, ..est })));
         Ok(out)
     }
 
@@ -66,6 +64,7 @@ impl CooperativeSlam {
         let result = self.relative_pose.estimate(&pairs, seed);
         let (outcome, in_graph) = match result {
             Ok(r) => {
+                self.partner = Some(from);
                 let added = self.graph.add_inter_vehicle(
                     from,
                     ego_stamp_ns,
@@ -75,7 +74,12 @@ impl CooperativeSlam {
                 );
                 (Ok((r.delta, r.inliers.len())), added.map_err(|e| format!("{e:?}")))
             }
-            Err(e) => (Err(e.to_string()), Err("rejected".to_string())),
+            Err(e) => {
+                if self.partner == Some(from) {
+                    self.partner = None;
+                }
+                (Err(e.to_string()), Err("rejected".to_string()))
+            }
         };
         InterVehicleEstimate {
             ego_stamp_ns,

@@ -8,6 +8,12 @@
 //! `X_N * delta^-1`: the paper's factor when `T` is held at its first value, and unbiased by
 //! that first value when later constraints disagree with it.
 //!
+//! The inter-vehicle factor's covariance is the relative pose's (RANSAC), plus floors, plus the
+//! drift model over the neighbour's path since its first constraint: `X_N` carries the
+//! neighbour's own odometry drift, and without it a correct constraint from a neighbour that
+//! drifts more than the ego pulls the ego off (measured on the bundled curved road: 13 correct
+//! constraints raised the ego ATE RMSE from 0.207 to 0.219 m).
+//!
 //! Poses are planar (SE(2)); the odometry's height, roll and pitch are carried through the
 //! correction of the last keyframe (`graph pose * odometry pose^-1`, a rotation about the map's
 //! z and a planar shift).
@@ -15,8 +21,8 @@
 use crate::config::CslamConfig;
 use slammot_algos::geometry::lie::{Covariance, LieGroup};
 use slammot_algos::slam::backend::{
-    information_from_covariance, BackendKind, BetweenFactor, Factor, PoseGraphBackend,
-    PriorFactor, RobustKernel, VarId,
+    information_from_covariance, BackendKind, BetweenFactor, Factor, PoseGraphBackend, PriorFactor,
+    RobustKernel, VarId,
 };
 use slammot_algos::slam::odometry::OdometryEstimate;
 use slammot_algos::{Pose2, Se3};
@@ -47,7 +53,9 @@ pub struct EgoGraph {
     cfg: CslamConfig,
     /// `(stamp, variable, planar odometry pose)` of every keyframe, in order.
     keyframes: Vec<(u64, VarId, Pose2)>,
-    anchors: BTreeMap<u32, VarId>,
+    /// Per neighbour: its map anchor and its keyframe pose (in its map) at the first
+    /// constraint.
+    anchors: BTreeMap<u32, (VarId, Pose2)>,
     /// Graph pose of the last keyframe times its odometry pose^-1 (identity before any
     /// inter-vehicle factor).
     correction: Se3,
@@ -74,12 +82,18 @@ impl EgoGraph {
         self.inter_vehicle_factors
     }
 
-    /// The odometry factor's covariance over the planar step `z` (the `[cslam]` noise model).
+    /// The odometry factor's covariance over the planar step `z`: the `[cslam]` drift rates as
+    /// a random walk that reaches them over the drift horizon, `sigma = rate sqrt(d H)`.
     fn odometry_covariance(&self, z: &Pose2) -> Covariance<3> {
+        self.drift_covariance(z.translation_norm_m())
+    }
+
+    /// The drift model's covariance over `d_m` metres driven, floored.
+    fn drift_covariance(&self, d_m: f64) -> Covariance<3> {
         let c = &self.cfg;
-        let d = z.translation_norm_m();
-        let s = (c.odometry_sigma_pct * 0.01 * d).max(c.odometry_sigma_floor_m);
-        let syaw = (c.odometry_sigma_yaw_deg_per_m * d)
+        let walk = (d_m * c.odometry_drift_horizon_m).sqrt();
+        let s = (c.odometry_drift_pct * 0.01 * walk).max(c.odometry_sigma_floor_m);
+        let syaw = (c.odometry_yaw_drift_deg_per_m * walk)
             .max(c.odometry_sigma_yaw_floor_deg)
             .to_radians();
         diagonal(s, s, syaw)
@@ -98,7 +112,8 @@ impl EgoGraph {
                     ANCHOR_SIGMA,
                 ));
                 if let Some(info) = info {
-                    let _ = self.backend.add_factor(Factor::Prior(PriorFactor::new(var, odom, info)));
+                    let _ =
+                        self.backend.add_factor(Factor::Prior(PriorFactor::new(var, odom, info)));
                 }
                 var
             }
@@ -165,16 +180,20 @@ impl EgoGraph {
             c.inter_vehicle_sigma_floor_m,
             c.inter_vehicle_sigma_yaw_floor_deg.to_radians(),
         );
-        let cov = ad * cov_delta * ad.transpose() + floor;
+        // The neighbour's pose carries its own odometry drift since its first constraint (the
+        // anchor absorbs what came before): the same drift model over the path between.
+        let first = self.anchors.get(&from).map_or(*x_n, |a| a.1);
+        let drift = self.drift_covariance(first.between(x_n).translation_norm_m());
+        let cov = ad * cov_delta * ad.transpose() + floor + drift;
         let info = information_from_covariance(&cov)
             .ok_or_else(|| ConstraintError::Refused("covariance not positive definite".into()))?;
         let anchor = match self.anchors.get(&from) {
-            Some(&a) => a,
+            Some(&(a, _)) => a,
             None => {
                 let x_e = self.backend.estimate(var_e).unwrap_or(odom_e);
                 // Eq. 1: T = X_E * delta * X_N^-1.
                 let a = self.backend.add_variable(x_e.compose(&measured.inverse()));
-                self.anchors.insert(from, a);
+                self.anchors.insert(from, (a, *x_n));
                 a
             }
         };
@@ -187,5 +206,105 @@ impl EgoGraph {
         self.backend.update();
         self.refresh_correction();
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use slammot_algos::geometry::lie::Covariance;
+
+    fn estimate(stamp_ns: u64, pose: Pose2) -> OdometryEstimate {
+        OdometryEstimate {
+            stamp_ns,
+            pose: Se3::from_pose2(&pose),
+            covariance: Covariance::<6>::zeros(),
+            keyframe: true,
+            degenerate: false,
+            iterations: 0,
+            correspondences: 0,
+        }
+    }
+
+    /// The ego drives 1 m a keyframe along a gentle curve; its odometry overestimates every
+    /// step by 3 % and turns 0.015 deg a step too much (three times the default drift rates). The neighbour's map is the world moved
+    /// by `world_to_nb`, its poses exact.
+    struct Case {
+        truth: Vec<Pose2>,
+        odometry: Vec<Pose2>,
+        world_to_nb: Pose2,
+        neighbour: Pose2,
+    }
+
+    fn case() -> Case {
+        let step = Pose2::new(1.0, 0.0, 0.01);
+        let bad = Pose2::new(1.03, 0.0, 0.01 + 0.015f64.to_radians());
+        let (mut t, mut o) = (vec![Pose2::IDENTITY], vec![Pose2::IDENTITY]);
+        for i in 1..30 {
+            t.push(t[i - 1].compose(&step));
+            o.push(o[i - 1].compose(&bad));
+        }
+        Case {
+            truth: t,
+            odometry: o,
+            world_to_nb: Pose2::new(-40.0, 12.0, 1.2),
+            neighbour: Pose2::new(5.0, 8.0, -0.7),
+        }
+    }
+
+    fn ate(graph: &EgoGraph, c: &Case) -> f64 {
+        let sq: f64 = (0..c.truth.len())
+            .map(|i| {
+                let p = graph.keyframe_pose(i as u64).unwrap_or(Pose2::IDENTITY);
+                let d = c.truth[i].between(&p).translation_norm_m();
+                d * d
+            })
+            .sum();
+        (sq / c.truth.len() as f64).sqrt()
+    }
+
+    #[test]
+    fn without_constraints_the_graph_is_the_odometry() {
+        let c = case();
+        let mut g = EgoGraph::new(&CslamConfig::default());
+        for (i, o) in c.odometry.iter().enumerate() {
+            g.add_keyframe(&estimate(i as u64, *o));
+        }
+        let last = Se3::from_pose2(&c.odometry[29]);
+        let p = g.pose_of(&last);
+        assert!((p.translation_m - last.translation_m).norm() < 1e-9);
+        assert_eq!(g.inter_vehicle_factors(), 0);
+    }
+
+    #[test]
+    fn constraints_through_an_exact_neighbour_undo_the_odometry_drift() {
+        let c = case();
+        let cfg = CslamConfig::default();
+        let mut g = EgoGraph::new(&cfg);
+        let mut alone = EgoGraph::new(&cfg);
+        // The neighbour's keyframe in its own map, and in the world.
+        let nb_world = c.world_to_nb.inverse().compose(&c.neighbour);
+        let cov = Covariance::<3>::from_diagonal(&nalgebra::Vector3::new(0.01, 0.01, 1e-4));
+        for (i, o) in c.odometry.iter().enumerate() {
+            g.add_keyframe(&estimate(i as u64, *o));
+            alone.add_keyframe(&estimate(i as u64, *o));
+            if i % 5 == 0 {
+                // The neighbour's keyframe seen from the ego's true pose.
+                let delta = c.truth[i].between(&nb_world);
+                let before = g.keyframe_pose(i as u64);
+                g.add_inter_vehicle(1, i as u64, &c.neighbour, &delta, &cov).expect("added");
+                if i == 0 {
+                    let after = g.keyframe_pose(i as u64);
+                    let moved = before.zip(after).map(|(a, b)| a.between(&b).translation_norm_m());
+                    assert!(moved.unwrap_or(1.0) < 1e-9, "a first constraint only sets the anchor");
+                }
+            }
+        }
+        let (coop, odo) = (ate(&g, &c), ate(&alone, &c));
+        assert!(odo > 0.5, "the odometry drifts: {odo} m");
+        assert!(coop < 0.5 * odo, "constraints undo most of the drift: {coop} m vs {odo} m");
+        assert_eq!(g.inter_vehicle_factors(), 6);
+        let e = g.add_inter_vehicle(1, 999, &c.neighbour, &Pose2::IDENTITY, &cov);
+        assert_eq!(e, Err(ConstraintError::UnknownKeyframe(999)));
     }
 }

@@ -33,11 +33,11 @@ use crate::local::{KeyframeProduct, PlaceMemo};
 use crate::protocol::slam;
 use crate::protocol::{Envelope, MessageKind};
 use crate::vehicle::io::{Estimate, StackOutput};
-use slammot_algos::slam::odometry::OdometryEstimate;
 use rand_chacha::ChaCha8Rng;
 use slammot_algos::slam::collaboration::SimilarityReply;
 use slammot_algos::slam::descriptors::Descriptor;
 use slammot_algos::slam::features::FeatureMatcher;
+use slammot_algos::slam::odometry::OdometryEstimate;
 use slammot_algos::slam::relative_pose::RelativePoseEstimator;
 use slammot_algos::Se3;
 use std::collections::{BTreeMap, VecDeque};
@@ -61,6 +61,14 @@ struct OwnKeyframe {
     sequence: Option<Descriptor>,
 }
 
+/// The deskewed sweep of the latest own keyframe, `[x, y, z, intensity]` in its sensor frame.
+#[derive(Debug, Clone)]
+struct LatestCloud {
+    stamp_ns: u64,
+    pose: Se3,
+    points: Arc<Vec<[f32; 4]>>,
+}
+
 /// Cooperative SLAM of one CAV.
 pub struct CooperativeSlam {
     pub id: u32,
@@ -76,10 +84,13 @@ pub struct CooperativeSlam {
     /// Keyframe data computed at its sweep's start, released at the odometry timer.
     pending: VecDeque<crate::local::KeyframeData>,
     /// The latest keyframe's deskewed cloud and pose (to serve `all-raw`).
-    latest_cloud: Option<(u64, Se3, Arc<Vec<[f32; 4]>>)>,
+    latest_cloud: Option<LatestCloud>,
     graph: EgoGraph,
     queries: BTreeMap<u64, OpenQuery>,
     last_query_ns: Option<u64>,
+    /// The neighbour of the last accepted relative pose, asked directly at every later
+    /// exchange while its attempts are accepted (`[cslam] follow_partner`).
+    partner: Option<u32>,
 }
 
 impl CooperativeSlam {
@@ -104,6 +115,7 @@ impl CooperativeSlam {
             graph: EgoGraph::new(cfg),
             queries: BTreeMap::new(),
             last_query_ns: None,
+            partner: None,
         }
     }
 
@@ -129,7 +141,8 @@ impl CooperativeSlam {
         }
         if self.pending.front().is_some_and(|d| d.product.stamp_ns == stamp_ns) {
             let Some(d) = self.pending.pop_front() else { return };
-            self.latest_cloud = Some((stamp_ns, d.product.pose, d.cloud.clone()));
+            self.latest_cloud =
+                Some(LatestCloud { stamp_ns, pose: d.product.pose, points: d.cloud.clone() });
             let sequence = self.sequence_ending_with(&d.product);
             self.keyframes.push(OwnKeyframe { product: d.product, sequence });
         }
@@ -185,9 +198,13 @@ impl CooperativeSlam {
             return Ok(out);
         }
         match env.kind {
-            MessageKind::DescriptorQuery => out.messages = self.on_query(env.sender, prefix, body)?,
-            MessageKind::FeatureRequest => out.messages = self.on_request(env.sender, prefix, body)?,
-            MessageKind::DescriptorReply if self.is_ego => self.on_reply(env.sender, prefix, body)?,
+            MessageKind::DescriptorQuery => out = self.on_query(env.sender, prefix, body)?,
+            MessageKind::FeatureRequest => {
+                out.messages = self.on_request(env.sender, prefix, body)?
+            }
+            MessageKind::DescriptorReply if self.is_ego => {
+                self.on_reply(env.sender, prefix, body)?
+            }
             MessageKind::LocalFeatures | MessageKind::KeyframeCloud if self.is_ego => {
                 out = self.on_frame(env.sender, env.kind, prefix, body)?;
             }

@@ -55,7 +55,13 @@ impl CooperativeSlam {
                     payload: slam::encode_raw(&p, &body),
                     cells: 0,
                 });
-                out.timer(now_ns + ms_to_ns(self.cfg.reply_wait_ms), Timer::SlamSelect { stamp_ns: stamp });
+                out.timer(
+                    now_ns + ms_to_ns(self.cfg.reply_wait_ms),
+                    Timer::SlamSelect { stamp_ns: stamp },
+                );
+                if let Some(p) = self.partner.filter(|_| self.cfg.follow_partner) {
+                    out.messages.push(request(Some(p), stamp, LATEST, Wanted::LocalFeatures));
+                }
             }
             SlamExchange::Direct => {
                 for &n in fused_from.iter().filter(|&&n| n != self.id) {
@@ -73,7 +79,12 @@ impl CooperativeSlam {
     }
 
     /// A similarity reply from `from` to one of this ego's open queries.
-    pub(super) fn on_reply(&mut self, from: u32, prefix: SlamPrefix, body: &[u8]) -> Result<(), String> {
+    pub(super) fn on_reply(
+        &mut self,
+        from: u32,
+        prefix: SlamPrefix,
+        body: &[u8],
+    ) -> Result<(), String> {
         let (frame_stamp_ns, distance) = slam::decode_reply(body).map_err(|e| e.to_string())?;
         if let Some(q) = self.queries.get_mut(&prefix.query_stamp_ns) {
             q.replies.push(SimilarityReply { from, frame_stamp_ns, distance });
@@ -86,8 +97,11 @@ impl CooperativeSlam {
         let Some(q) = self.queries.get(&stamp_ns) else { return Vec::new() };
         let cap = self.cfg.max_descriptor_distance.unwrap_or(f64::INFINITY);
         let chosen = self.cfg.policy.choose(&q.replies, self.cfg.top_k, cap, &mut self.rng);
+        // The partner was asked for its latest keyframe when the query went out.
+        let partner = self.partner.filter(|_| self.cfg.follow_partner);
         chosen
             .iter()
+            .filter(|r| Some(r.from) != partner)
             .map(|r| request(Some(r.from), stamp_ns, r.frame_stamp_ns, Wanted::LocalFeatures))
             .collect()
     }

@@ -15,13 +15,25 @@ pub struct BevParams {
     pub min_z_m: f64,
     /// Points above this height in the sensor frame are left out [m].
     pub max_z_m: f64,
+    /// Points less than this above the lowest point of their cell are left out [m]; 0 keeps
+    /// them. Leaving out the road surface this way (rather than by a fixed height) holds when
+    /// the sensor pitches or rolls: a tilted ground plane crosses any fixed height in arcs
+    /// centred on the sensor, and such arcs match any two images at the identity.
+    pub ground_clearance_m: f64,
 }
 
 impl Default for BevParams {
     /// 0.4 m cells (the detector's BEV cell) over +-40 m (200 x 200 pixels); heights from 3 m
-    /// below to 3 m above the sensor, which keeps the road surface of a roof-mounted LiDAR.
+    /// below to 3 m above the sensor, which keeps the road surface of a roof-mounted LiDAR; no
+    /// ground clearance.
     fn default() -> Self {
-        Self { resolution_m: 0.4, half_extent_m: 40.0, min_z_m: -3.0, max_z_m: 3.0 }
+        Self {
+            resolution_m: 0.4,
+            half_extent_m: 40.0,
+            min_z_m: -3.0,
+            max_z_m: 3.0,
+            ground_clearance_m: 0.0,
+        }
     }
 }
 
@@ -45,24 +57,38 @@ pub struct BevImage {
 
 impl BevImage {
     /// The image of `points` (`[x_m, y_m, z_m, intensity]` in the frame the image is centred
-    /// on). Points that are not finite, outside the height band or outside the grid are skipped.
+    /// on). Points that are not finite, outside the height band or outside the grid are skipped,
+    /// and so are those within the ground clearance of their cell's lowest point.
     pub fn from_points<I>(params: &BevParams, points: I) -> Self
     where
         I: IntoIterator<Item = [f32; 4]>,
     {
         let grid = params.grid();
         let cells = grid.num_cells();
+        let valid: Vec<(usize, f64, f64)> = points
+            .into_iter()
+            .filter_map(|[x, y, z, intensity]| {
+                let (z, i) = (f64::from(z), f64::from(intensity));
+                if !(z >= params.min_z_m && z <= params.max_z_m && i.is_finite()) {
+                    return None;
+                }
+                Some((grid.index_of(f64::from(x), f64::from(y))?, z, i))
+            })
+            .collect();
+        let mut floor = vec![f64::INFINITY; cells];
+        if params.ground_clearance_m > 0.0 {
+            for &(idx, z, _) in &valid {
+                floor[idx] = floor[idx].min(z);
+            }
+        }
         let mut sums = vec![0.0f64; cells];
         let mut counts = vec![0u32; cells];
-        for [x, y, z, intensity] in points {
-            let (z, i) = (f64::from(z), f64::from(intensity));
-            if !(z >= params.min_z_m && z <= params.max_z_m && i.is_finite()) {
+        for (idx, z, i) in valid {
+            if params.ground_clearance_m > 0.0 && z < floor[idx] + params.ground_clearance_m {
                 continue;
             }
-            if let Some(idx) = grid.index_of(f64::from(x), f64::from(y)) {
-                sums[idx] += i.max(0.0);
-                counts[idx] += 1;
-            }
+            sums[idx] += i.max(0.0);
+            counts[idx] += 1;
         }
         let means: Vec<f64> = sums
             .iter()
@@ -122,6 +148,30 @@ mod tests {
         assert_eq!(img.get(r2, c2), 1.0);
         assert_eq!(img.occupied_cells(), 2);
         assert_eq!(img.counts[r * 4 + c], 2);
+    }
+
+    #[test]
+    fn the_ground_clearance_leaves_out_each_cells_floor_at_any_tilt() {
+        let params = BevParams {
+            resolution_m: 1.0,
+            half_extent_m: 2.0,
+            ground_clearance_m: 0.3,
+            ..BevParams::default()
+        };
+        // A tilted road (its height differs between the two cells) and a wall in one cell.
+        let img = BevImage::from_points(
+            &params,
+            [
+                [0.5, 0.5, -1.9, 0.9],
+                [0.6, 0.4, -1.85, 0.9],
+                [-1.5, 0.5, -1.2, 0.9],
+                [-1.5, 0.5, -0.5, 0.4],
+                [-1.5, 0.5, 0.5, 0.2],
+            ],
+        );
+        assert_eq!(img.occupied_cells(), 1, "the road cell is empty, the wall cell kept");
+        let (r, c) = img.grid.cell_of(-1.5, 0.5).unwrap();
+        assert_eq!(img.counts[r * 4 + c], 2, "the wall above its cell's road point");
     }
 
     #[test]
