@@ -15,7 +15,6 @@
 
 use super::driver::Sim;
 use crate::kernel::SimTime;
-use crate::vehicle::cslam::planar;
 use crate::vehicle::io::{InterVehicleEstimate, PlaceDistances};
 use slammot_algos::Pose2;
 use slammot_reports::metrics::place_recognition::match_precision_recall;
@@ -75,7 +74,7 @@ impl Sim<'_> {
     fn true_sensor_planar(&self, cav: usize, t_ns: u64) -> Option<Pose2> {
         let h = self.scn.sensors.lidar.mount_height_m;
         let f = self.local.true_sensor_frame(cav, SimTime(t_ns), h)?;
-        Some(planar(&f.to_se3()))
+        Some(f.to_se3().planar())
     }
 
     pub fn evaluate_inter_vehicle(&mut self, cav: usize, e: InterVehicleEstimate) {

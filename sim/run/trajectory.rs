@@ -47,15 +47,10 @@ pub struct TrajectoryErrors {
     pub final_drift_pct: Option<f64>,
 }
 
-fn planar(p: &Se3) -> Pose2 {
-    let r = p.rotation_matrix();
-    Pose2::new(p.translation_m.x, p.translation_m.y, r[(1, 0)].atan2(r[(0, 0)]))
-}
-
 impl CavTrajectory {
     pub fn errors(&self) -> TrajectoryErrors {
         let est: Vec<StampedPose> =
-            self.estimate.iter().map(|(t, p)| StampedPose::new(*t, planar(p))).collect();
+            self.estimate.iter().map(|(t, p)| StampedPose::new(*t, p.planar())).collect();
         let gt = &self.ground_truth;
         let path_m: f64 =
             gt.windows(2).map(|w| w[0].pose.between(&w[1].pose).translation_norm_m()).sum();

@@ -97,7 +97,7 @@ pub enum Estimate {
     Pose(Box<OdometryEstimate>),
     /// The cooperative SLAM back end's pose of one sweep, in the same map frame: the last
     /// keyframe's optimised pose and the odometry since (the online estimate, as the CAV
-    /// believed it then). The covariance is the back end's marginal of that keyframe.
+    /// believed it then). The other fields are the odometry's of the sweep.
     CooperativePose(Box<OdometryEstimate>),
     /// One inter-vehicle relative pose attempt of an ego (cooperative SLAM).
     InterVehicle(Box<InterVehicleEstimate>),

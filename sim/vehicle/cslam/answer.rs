@@ -8,11 +8,9 @@ use crate::vehicle::io::{Estimate, Outgoing, PlaceDistances, StackOutput};
 use slammot_algos::codec::{self, FloatPrecision};
 use slammot_algos::{LidarPoint, PointCloud, Pose3, Se3};
 
-use super::graph::planar;
-
 /// A pose of the sender's map as a reply carries it: planar pose and height.
 fn frame_ref(stamp_ns: u64, pose: &Se3) -> FrameRef {
-    FrameRef { stamp_ns, pose: Pose3::new(planar(pose), pose.translation_m.z) }
+    FrameRef { stamp_ns, pose: Pose3::new(pose.planar(), pose.translation_m.z) }
 }
 
 impl CooperativeSlam {

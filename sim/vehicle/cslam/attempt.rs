@@ -72,13 +72,13 @@ impl CooperativeSlam {
                     &r.delta,
                     &r.covariance,
                 );
-                (Ok((r.delta, r.inliers.len())), added.map_err(|e| format!("{e:?}")))
+                (Ok((r.delta, r.inliers.len())), added.is_ok())
             }
             Err(e) => {
                 if self.partner == Some(from) {
                     self.partner = None;
                 }
-                (Err(e.to_string()), Err("rejected".to_string()))
+                (Err(e.to_string()), false)
             }
         };
         InterVehicleEstimate {
@@ -90,7 +90,7 @@ impl CooperativeSlam {
             train_keypoints_m: tp,
             matches: matches.iter().map(|m| (m.query, m.train)).collect(),
             outcome,
-            in_graph: in_graph.is_ok(),
+            in_graph,
         }
     }
 }

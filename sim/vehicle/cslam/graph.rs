@@ -31,12 +31,6 @@ use std::collections::BTreeMap;
 /// Standard deviation of the prior that fixes the first keyframe (the map frame's origin).
 const ANCHOR_SIGMA: f64 = 1e-6;
 
-/// The planar part of a 3D pose: x, y and the yaw of its x axis.
-pub fn planar(p: &Se3) -> Pose2 {
-    let r = p.rotation_matrix();
-    Pose2::new(p.translation_m.x, p.translation_m.y, r[(1, 0)].atan2(r[(0, 0)]))
-}
-
 fn diagonal(sx: f64, sy: f64, syaw: f64) -> Covariance<3> {
     Covariance::<3>::from_diagonal(&nalgebra::Vector3::new(sx * sx, sy * sy, syaw * syaw))
 }
@@ -102,7 +96,7 @@ impl EgoGraph {
     /// Adds the keyframe of `est`: the first one fixed by a prior, the others joined to the
     /// previous one by the odometry step.
     pub fn add_keyframe(&mut self, est: &OdometryEstimate) {
-        let odom = planar(&est.pose);
+        let odom = est.pose.planar();
         let var = match self.keyframes.last() {
             None => {
                 let var = self.backend.add_variable(odom);

@@ -26,7 +26,7 @@ mod attempt;
 mod graph;
 mod query;
 
-pub use graph::{planar, EgoGraph};
+pub use graph::EgoGraph;
 
 use crate::config::CslamConfig;
 use crate::local::{KeyframeProduct, PlaceMemo};

@@ -65,6 +65,12 @@ impl Se3 {
         *Rotation3::from(self.rotation).matrix()
     }
 
+    /// The planar part: x, y and the yaw of the rotated x axis (height, roll and pitch dropped).
+    pub fn planar(&self) -> Pose2 {
+        let r = self.rotation_matrix();
+        Pose2::new(self.translation_m.x, self.translation_m.y, r[(1, 0)].atan2(r[(0, 0)]))
+    }
+
     /// `self * other`: first `other`, then `self`.
     pub fn compose(&self, other: &Se3) -> Se3 {
         Se3::new(
