@@ -23,7 +23,7 @@ use slammot_algos::slam::descriptors::{
     Descriptor, DescriptorKind, PlaceDescriptor, PlaceView, SequenceDescriptor,
 };
 use slammot_algos::slam::features::{FeatureExtractor, LocalFeatures};
-use slammot_algos::slam::odometry::{deskew, twist_of, OdometryEstimate};
+use slammot_algos::slam::odometry::{deskew_each, twist_of, OdometryEstimate};
 use slammot_algos::{PointCloud, Se3};
 use std::sync::{Arc, Mutex};
 
@@ -116,15 +116,9 @@ fn deskewed(
         }
         _ => Default::default(),
     };
-    // `deskew` keeps the points with finite coordinates and time, in order.
-    let kept = cloud.points.iter().filter(|p| {
-        p.x_m.is_finite() && p.y_m.is_finite() && p.z_m.is_finite() && p.time_offset_s.is_finite()
-    });
-    deskew(cloud, &twist)
-        .into_iter()
-        .zip(kept)
-        .map(|(v, p)| [v.x as f32, v.y as f32, v.z as f32, p.intensity])
-        .collect()
+    let mut out = Vec::with_capacity(cloud.len());
+    deskew_each(cloud, &twist, |p, v| out.push([v.x as f32, v.y as f32, v.z as f32, p.intensity]));
+    out
 }
 
 impl PlaceMemo {

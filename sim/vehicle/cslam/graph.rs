@@ -10,9 +10,10 @@
 //!
 //! The inter-vehicle factor's covariance is the relative pose's (RANSAC), plus floors, plus the
 //! drift model over the neighbour's path since its first constraint: `X_N` carries the
-//! neighbour's own odometry drift, and without it a correct constraint from a neighbour that
-//! drifts more than the ego pulls the ego off (measured on the bundled curved road: 13 correct
-//! constraints raised the ego ATE RMSE from 0.207 to 0.219 m).
+//! neighbour's own odometry drift, which would otherwise pull the ego towards a neighbour that
+//! drifts more. (On the bundled curved road 13 correct constraints raised the ego ATE RMSE from
+//! 0.207 to 0.219 m without this term, and to 0.219 m with it: the term is the model, not a fix
+//! of that result; the neighbour's keyframes as graph variables are the next step.)
 //!
 //! Poses are planar (SE(2)); the odometry's height, roll and pitch are carried through the
 //! correction of the last keyframe (`graph pose * odometry pose^-1`, a rotation about the map's
@@ -21,8 +22,8 @@
 use crate::config::CslamConfig;
 use slammot_algos::geometry::lie::{Covariance, LieGroup};
 use slammot_algos::slam::backend::{
-    information_from_covariance, BackendKind, BetweenFactor, Factor, PoseGraphBackend, PriorFactor,
-    RobustKernel, VarId,
+    information_from_covariance, BackendKind, BetweenFactor, Factor, InterVehicleFactor,
+    PoseGraphBackend, PriorFactor, VarId,
 };
 use slammot_algos::slam::odometry::OdometryEstimate;
 use slammot_algos::{Pose2, Se3};
@@ -192,7 +193,7 @@ impl EgoGraph {
             }
         };
         let mut f = BetweenFactor::new(anchor, var_e, measured, info);
-        f.kernel = RobustKernel::Huber { k: 1.345 };
+        f.kernel = InterVehicleFactor::DEFAULT_KERNEL;
         self.backend
             .add_factor(Factor::Between(f))
             .map_err(|e| ConstraintError::Refused(e.to_string()))?;

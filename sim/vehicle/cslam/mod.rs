@@ -129,11 +129,6 @@ impl CooperativeSlam {
         }
     }
 
-    /// The frames a query descriptor stacks: a sequence's length, or one.
-    fn frames_per_query(&self) -> usize {
-        self.place.as_ref().map_or(1, |p| p.stages.frames_per_query())
-    }
-
     /// Releases the keyframe data of `stamp_ns` (and drops any older that never came due).
     fn release(&mut self, stamp_ns: u64) {
         while self.pending.front().is_some_and(|d| d.product.stamp_ns < stamp_ns) {
@@ -152,7 +147,7 @@ impl CooperativeSlam {
     /// single-frame descriptors stacked in order; `None` while there are fewer.
     fn sequence_ending_with(&self, last: &KeyframeProduct) -> Option<Descriptor> {
         let place = self.place.as_ref()?;
-        let n = self.frames_per_query();
+        let n = place.stages.frames_per_query();
         if self.keyframes.len() + 1 < n {
             return None;
         }

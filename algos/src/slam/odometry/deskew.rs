@@ -39,7 +39,7 @@ pub fn deskew(cloud: &PointCloud, twist: &Tangent<6>) -> Vec<Vector3<f64>> {
 
 /// [`deskew`] point by point: `visit(raw, deskewed)` for each point of `cloud` with finite
 /// coordinates and time, in order (for a caller that also needs the point as measured).
-pub(crate) fn deskew_each(
+pub fn deskew_each(
     cloud: &PointCloud,
     twist: &Tangent<6>,
     mut visit: impl FnMut(&LidarPoint, Vector3<f64>),
