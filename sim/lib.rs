@@ -32,5 +32,6 @@ pub mod run;
 pub mod scenario;
 pub mod sensors;
 pub mod sweep;
+pub mod tables;
 pub mod vehicle;
 pub mod world;

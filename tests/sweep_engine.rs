@@ -242,7 +242,8 @@ fn bad_sweep_tables_name_file_line_column_and_key() {
         ),
         (
             "[sweep]\npreset = [\"nope\"]\n[sweep.presets.a]\nx = 1\n",
-            "t.toml:2:11: key 'sweep.preset[0]': no preset 'nope' in [sweep.presets]; defined: a",
+            "t.toml:2:11: key 'sweep.preset[0]': no preset 'nope' in [sweep.presets] nor among the \
+             paper's systems; defined: a, slammot, c-slammot, ce-1, ce-2, ce-c-slammot",
         ),
         ("[sweep]\npresets = [\"a\"]\n", "key 'sweep.presets': `presets` holds the preset tables"),
         (

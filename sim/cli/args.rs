@@ -38,6 +38,37 @@ pub enum Command {
     Plot(PlotArgs),
     /// Run one LiDAR odometry stage over a folder of KITTI .bin scans; write its poses.
     Odometry(OdometryArgs),
+    /// Regenerate the paper's Tables 1-7 on the bundled scenes, beside its published numbers.
+    Tables(TablesArgs),
+}
+
+/// `slammot tables`.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "Each table is one sweep per scene under OUT/tableN/<scene>/, then OUT/tableN.csv (tidy: ours, runs, the paper's value where it has the same scene), OUT/tableN.md and, for Tables 4 and 6, plots against CommVol. A full table takes minutes to an hour on two cores; --duration-s and --scenes make a quick look."
+)]
+pub struct TablesArgs {
+    /// Table numbers, comma separated (default: all seven).
+    #[arg(long, value_delimiter = ',', default_value = "1,2,3,4,5,6,7")]
+    pub tables: Vec<u8>,
+    /// Bundled scenes to run, comma separated (default: each table's own).
+    #[arg(long, value_delimiter = ',')]
+    pub scenes: Option<Vec<String>>,
+    /// Seeds, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "1")]
+    pub seeds: Vec<u64>,
+    /// Simulated duration of every scene [s] (default: the scene's own).
+    #[arg(long)]
+    pub duration_s: Option<f64>,
+    /// Folder of the scenes.
+    #[arg(long, default_value = "scenarios")]
+    pub scenario_dir: PathBuf,
+    /// Output folder.
+    #[arg(long, default_value = "out/tables")]
+    pub out: PathBuf,
+    /// Parallel runs (default: number of cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
 }
 
 #[derive(Debug, Args)]

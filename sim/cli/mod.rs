@@ -8,6 +8,7 @@ pub mod progress;
 mod run_cmd;
 mod sweep_cmd;
 mod sweep_progress;
+mod tables_cmd;
 
 pub use args::{Cli, Command};
 
@@ -40,6 +41,7 @@ pub fn main_with(cli: Cli) -> ExitCode {
         Command::Merge { dirs, out } => sweep_cmd::merge(&dirs, &out),
         Command::Plot(a) => sweep_cmd::plot(a),
         Command::Odometry(a) => odometry_cmd::run(a),
+        Command::Tables(a) => tables_cmd::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

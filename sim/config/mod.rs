@@ -13,6 +13,7 @@ pub mod cslam;
 pub mod messages;
 pub mod output;
 pub mod perception;
+pub mod preset;
 pub mod section;
 pub mod stages;
 
@@ -20,5 +21,6 @@ pub use cslam::CslamConfig;
 pub use messages::MessagesConfig;
 pub use output::{OutputConfig, PlotSpec};
 pub use perception::PerceptionConfig;
+pub use preset::Preset;
 pub use section::{from_section, SectionError};
 pub use stages::{MotionPriorSource, PlaceConfig, SlamConfig, TrackingConfig};

@@ -4,9 +4,11 @@
 use sha2::{Digest, Sha256};
 
 /// Top-level sections no local product depends on: the policy and its budget, the fusion and
-/// pose settings (`[perception]`), the cooperative SLAM policy and back end (`[cslam]`), the radio, the radio workloads, the outputs and the sweep.
-pub const NON_LOCAL_SECTIONS: [&str; 6] =
-    ["perception", "cslam", "channel", "messages", "output", "sweep"];
+/// pose settings (`[perception]`), the cooperative SLAM policy and back end (`[cslam]`), the
+/// tracker (it reads the fused detections), the preset's name (its keys show in the sections),
+/// the radio, the radio workloads, the outputs and the sweep.
+pub const NON_LOCAL_SECTIONS: [&str; 8] =
+    ["preset", "perception", "cslam", "tracking", "channel", "messages", "output", "sweep"];
 
 /// Hex digits of a local key.
 pub const LOCAL_KEY_HEX: usize = 16;

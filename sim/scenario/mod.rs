@@ -17,6 +17,7 @@ pub mod lane;
 mod locate;
 mod overrides;
 mod polygon;
+mod preset;
 mod problems;
 mod raw;
 mod raw_sensors;

@@ -23,6 +23,8 @@ pub struct RawScenario {
     pub output: toml::Table,
     /// Written by runs next to their resolved configuration; ignored when read back.
     pub provenance: toml::Table,
+    /// `preset = "..."`: one of the paper's systems (`crate::config::preset`).
+    pub preset: Option<String>,
 }
 
 /// `[scenario]`.

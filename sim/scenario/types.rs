@@ -10,6 +10,10 @@ pub struct Scenario {
     /// File the scenario came from (not part of the resolved configuration).
     #[serde(skip)]
     pub file_name: String,
+    /// `preset`: the paper's system whose keys were written into the sections (they show in
+    /// the sections themselves; the name is kept for the outputs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub preset: Option<crate::config::Preset>,
     pub scenario: ScenarioMeta,
     pub world: WorldSpec,
     pub traffic: TrafficSpec,

@@ -6,6 +6,9 @@ use super::raw::*;
 use super::raw_sensors::RawSensors;
 use super::types::*;
 use crate::sensors::{DriftParams, GnssParams, LidarParams, SensorParams, WheelOdometryParams};
+use slammot_algos::localization::PoseSourceKind;
+use slammot_algos::perception::selection::PolicyKind;
+use slammot_algos::slam::collaboration::SlamExchange;
 
 /// End of one lane and start of the next must be this close to connect [m], [deg].
 pub const CONNECT_TOL_M: f64 = 0.5;
@@ -13,11 +16,14 @@ pub const CONNECT_TOL_DEG: f64 = 5.0;
 
 /// Validates everything; problems go to `c`. The result is only meaningful if `c` is empty.
 pub fn scenario(c: &mut Checks, r: &RawScenario, file_name: &str) -> Scenario {
+    let (preset, with_preset) = super::preset::apply(c, r);
+    let r = &with_preset;
     let meta = meta(c, &r.scenario);
     let world = super::validate_world::world(c, &r.world);
     let traffic = traffic(c, &r.traffic, &world);
     let s = Scenario {
         file_name: file_name.to_string(),
+        preset,
         scenario: meta,
         world,
         traffic,
@@ -36,6 +42,25 @@ pub fn scenario(c: &mut Checks, r: &RawScenario, file_name: &str) -> Scenario {
             "cslam.policy",
             format!(
                 "'{}' needs every CAV's own odometry: set [slam] odometry (icp or feature)",
+                s.cslam.policy.name()
+            ),
+        );
+    }
+    let p = &s.perception;
+    if p.pose == PoseSourceKind::Slam && s.slam.odometry.is_none() {
+        c.fail(
+            "perception.pose",
+            "'slam' believes the CAV's own SLAM estimate: set [slam] odometry (icp or feature)",
+        );
+    }
+    let descriptor = s.cslam.policy.exchange() == SlamExchange::Descriptor;
+    if p.policy == PolicyKind::PrSelected && p.pr_selected.is_empty() && !descriptor {
+        c.fail(
+            "perception.pr_selected",
+            format!(
+                "empty: 'pr-selected' then asks the neighbours the cooperative SLAM chose by \
+                 place recognition, which [cslam] policy '{}' does not choose; list CAV names, \
+                 or set cslam.policy to pr-top1, pr-topk or random-1",
                 s.cslam.policy.name()
             ),
         );

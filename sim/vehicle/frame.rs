@@ -33,6 +33,11 @@ impl VehicleStack {
         let mut out = StackOutput::default();
         match input {
             SensorInput::Lidar(sweep) => {
+                // The map frame is the sensor frame of the first sweep: an estimating pose
+                // source places it in the world by that sweep's reference (later ones ignored).
+                if self.odometry.is_some() {
+                    self.pose.on_map_origin(sweep.reference_pose);
+                }
                 // 0. Local: the odometry sees every sweep, whatever the perception does.
                 if let Some(o) = &mut self.odometry {
                     if let Some(est) = o.on_sweep(sweep.stamp_ns, &sweep.cloud) {
@@ -90,9 +95,15 @@ impl VehicleStack {
         let mut out = StackOutput::default();
         let estimates = self.odometry.as_mut().map(|o| o.take(stamp_ns)).unwrap_or_default();
         for e in estimates {
+            self.pose.on_estimate(e.stamp_ns, e.pose.planar());
             out.estimates.push(Estimate::Pose(Box::new(e)));
             if let Some(c) = &mut self.cslam {
                 let more = c.on_odometry(now_ns, &e, &self.perception.state.last_fused_from);
+                for m in &more.estimates {
+                    if let Estimate::CooperativePose(p) = m {
+                        self.pose.on_estimate(p.stamp_ns, p.pose.planar());
+                    }
+                }
                 out.append(more);
             }
         }
@@ -111,7 +122,12 @@ impl VehicleStack {
         let believed = self.pose.frame_pose(stamp_ns, sweep.reference_pose);
         let frame =
             Frame { stamp_ns, end_ns: sweep.end_ns, believed, cloud: sweep.cloud, front_end };
-        // 3. Cooperative: the policy's first messages of this frame.
+        // 3. Cooperative: the policy's first messages of this frame (CE-1: to the neighbours
+        //    the cooperative SLAM chose).
+        if self.perception.follows_slam() {
+            self.perception.pr_targets =
+                self.cslam.as_ref().map(|c| c.collaborators()).unwrap_or_default();
+        }
         out.messages = self.perception.open(&frame);
         // 4. As ego: when to select among the replies, when to fuse.
         if self.perception.is_ego {

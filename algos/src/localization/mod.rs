@@ -12,12 +12,15 @@
 //!        +---------> believed poses: the sender pose of every message, the warp of received maps
 //! ```
 //!
-//! Registry: [`PoseSourceKind`] (`perfect` alias `oracle`, `noisy`, `constant-offset`) with
+//! Registry: [`PoseSourceKind`] (`perfect` alias `oracle`, `noisy`, `constant-offset`, `slam`)
+//! with
 //! [`PoseSourceKind::build`].
 
 mod baselines;
+mod estimated;
 
 pub use baselines::{ConstantOffsetPose, NoisyPose, OraclePose, PoseNoise};
+pub use estimated::EstimatedPose;
 
 use crate::Pose2;
 use rand_chacha::ChaCha8Rng;
@@ -37,6 +40,12 @@ pub trait PoseSource: Send {
     fn neighbour_pose(&self, _id: u32, _stamp_ns: u64, claimed: Pose2) -> Pose2 {
         claimed
     }
+    /// The reference localization at the first sweep of the vehicle's own map (the map frame's
+    /// world pose). Only estimating sources read it.
+    fn on_map_origin(&mut self, _reference: Pose2) {}
+    /// The vehicle's own estimate of its pose at `stamp_ns`, in its map frame (odometry, then
+    /// the cooperative SLAM's pose of the same sweep). Only estimating sources read it.
+    fn on_estimate(&mut self, _stamp_ns: u64, _map_pose: Pose2) {}
 }
 
 /// The registry of pose sources, as a scenario names them.
@@ -52,6 +61,9 @@ pub enum PoseSourceKind {
     Noisy,
     /// One Gaussian offset per vehicle and run, kept for every frame.
     ConstantOffset,
+    /// The vehicle's own SLAM estimate ([`EstimatedPose`]): the cooperative SLAM pose when it
+    /// runs, else the odometry, anchored at the map's first sweep (the paper's "real-noisy").
+    Slam,
 }
 
 impl PoseSourceKind {
@@ -62,6 +74,7 @@ impl PoseSourceKind {
             PoseSourceKind::Perfect => Box::new(OraclePose),
             PoseSourceKind::Noisy => Box::new(NoisyPose::new(noise, rng)),
             PoseSourceKind::ConstantOffset => Box::new(ConstantOffsetPose::new(noise, rng)),
+            PoseSourceKind::Slam => Box::new(EstimatedPose::new()),
         }
     }
 }

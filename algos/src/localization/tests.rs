@@ -47,6 +47,7 @@ macro_rules! pose_source_conformance {
 pose_source_conformance!(oracle, |r| PoseSourceKind::Perfect.build(NOISE, r));
 pose_source_conformance!(noisy, |r| PoseSourceKind::Noisy.build(NOISE, r));
 pose_source_conformance!(constant_offset, |r| PoseSourceKind::ConstantOffset.build(NOISE, r));
+pose_source_conformance!(slam, |r| PoseSourceKind::Slam.build(NOISE, r));
 
 #[test]
 fn oracle_is_the_reference() {

@@ -155,22 +155,34 @@ fn flat_overrides(ctx: &Ctx<'_>, t: &toml::Table, segs: &[Seg]) -> Result<Overri
     Ok(leaves.into_iter().map(|l| (l.path, l.value.clone())).collect())
 }
 
-fn preset_ref<'p>(
+/// The overrides of the preset `v` names: a `[sweep.presets.NAME]` table, or else one of the
+/// paper's systems (`crate::config::Preset`), which sets the scenario's own `preset` key.
+fn preset_ref(
     ctx: &Ctx<'_>,
     v: &toml::Value,
     segs: &[Seg],
-    presets: &'p BTreeMap<String, Overrides>,
-) -> Result<(String, &'p Overrides), SweepError> {
-    let known = || presets.keys().cloned().collect::<Vec<_>>().join(", ");
+    presets: &BTreeMap<String, Overrides>,
+) -> Result<(String, Overrides), SweepError> {
+    let known = || {
+        let mut names: Vec<String> = presets.keys().cloned().collect();
+        names.extend(crate::config::Preset::ALL.iter().map(|p| p.name().to_string()));
+        names.join(", ")
+    };
     let toml::Value::String(name) = v else {
         return Err(ctx.err(segs, format!("expected a preset name; defined: {}", known())));
     };
-    match presets.get(name) {
-        Some(ov) => Ok((name.clone(), ov)),
-        None => {
-            Err(ctx
-                .err(segs, format!("no preset '{name}' in [sweep.presets]; defined: {}", known())))
-        }
+    if let Some(ov) = presets.get(name) {
+        return Ok((name.clone(), ov.clone()));
+    }
+    match crate::config::Preset::from_name(name) {
+        Some(p) => Ok((name.clone(), vec![("preset".into(), p.name().into())])),
+        None => Err(ctx.err(
+            segs,
+            format!(
+                "no preset '{name}' in [sweep.presets] nor among the paper's systems; defined: {}",
+                known()
+            ),
+        )),
     }
 }
 
@@ -192,7 +204,7 @@ fn parse_selection(
         if out.iter().any(|p| p.name == name) {
             return Err(ctx.err(&elem(segs, i), format!("preset '{name}' selected twice")));
         }
-        out.push(Variant { name, overrides: ov.clone(), axes: Vec::new() });
+        out.push(Variant { name, overrides: ov, axes: Vec::new() });
     }
     Ok(out)
 }
@@ -247,7 +259,7 @@ fn parse_one_series(
         None => return Err(ctx.err(segs, "a series needs `name = \"...\"`")),
     };
     let mut overrides = match t.get("preset") {
-        Some(v) => preset_ref(ctx, v, &child(segs, "preset"), presets)?.1.clone(),
+        Some(v) => preset_ref(ctx, v, &child(segs, "preset"), presets)?.1,
         None => Vec::new(),
     };
     match t.get("overrides") {

@@ -91,6 +91,8 @@ pub struct CooperativeSlam {
     /// The neighbour of the last accepted relative pose, asked directly at every later
     /// exchange while its attempts are accepted (`[cslam] follow_partner`).
     partner: Option<u32>,
+    /// The neighbours chosen at the latest similarity selection.
+    chosen: Vec<u32>,
 }
 
 impl CooperativeSlam {
@@ -116,6 +118,7 @@ impl CooperativeSlam {
             queries: BTreeMap::new(),
             last_query_ns: None,
             partner: None,
+            chosen: Vec::new(),
         }
     }
 
@@ -127,6 +130,16 @@ impl CooperativeSlam {
                 self.pending.push_back(d);
             }
         }
+    }
+
+    /// The neighbours this ego collaborates with now: its partner (while followed) and those
+    /// its latest selection chose, in id order.
+    pub fn collaborators(&self) -> Vec<u32> {
+        let partner = self.partner.filter(|_| self.cfg.follow_partner);
+        let mut ids: Vec<u32> = partner.into_iter().chain(self.chosen.iter().copied()).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        ids
     }
 
     /// Releases the keyframe data of `stamp_ns` (and drops any older that never came due).

@@ -99,6 +99,7 @@ impl CooperativeSlam {
         let chosen = self.cfg.policy.choose(&q.replies, self.cfg.top_k, cap, &mut self.rng);
         // The partner was asked for its latest keyframe when the query went out.
         let partner = self.partner.filter(|_| self.cfg.follow_partner);
+        self.chosen = chosen.iter().map(|r| r.from).collect();
         chosen
             .iter()
             .filter(|r| Some(r.from) != partner)

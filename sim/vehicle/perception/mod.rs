@@ -59,7 +59,8 @@ pub struct CooperativePerception {
     pub fusion: Box<dyn FeatureFusion>,
     /// Sensor height above ground [m], for merging raw clouds.
     pub sensor_height_m: f64,
-    /// `pr-selected`: the CAVs to ask (never this one).
+    /// `pr-selected`: the CAVs to ask (never this one); with an empty `pr_selected` list, the
+    /// neighbours the cooperative SLAM chose, set before each frame opens.
     pub pr_targets: Vec<u32>,
     /// Length and width of this CAV [m] (its own footprint, centred on its sensor).
     pub own_size_m: [f64; 2],
@@ -67,6 +68,13 @@ pub struct CooperativePerception {
 }
 
 impl CooperativePerception {
+    /// Whether the CAVs to ask are the cooperative SLAM's choice (`pr-selected` with an empty
+    /// `pr_selected` list: the CE-1 system).
+    pub fn follows_slam(&self) -> bool {
+        self.cfg.policy == slammot_algos::perception::selection::PolicyKind::PrSelected
+            && self.cfg.pr_selected.is_empty()
+    }
+
     /// The message flow of the configured policy.
     pub fn exchange(&self) -> Exchange {
         if !self.cfg.cooperates() {

@@ -1,0 +1,281 @@
+//! A table's rows from its sweeps' results.csv files, its tidy CSV and Markdown, and plots.
+
+use super::published::{self, PublishedRow};
+use super::spec::TableSpec;
+use super::TablesError;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// One of our values beside the paper's counterpart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableRow {
+    pub scene: String,
+    /// Our series.
+    pub method: String,
+    /// The paper's method it is the counterpart of (empty: none).
+    pub counterpart: String,
+    /// The paper's metric name.
+    pub metric: String,
+    /// Our result column.
+    pub column: String,
+    /// Mean over the seeds that reported it; `None`: no run reported it.
+    pub ours: Option<f64>,
+    /// Runs that reported it.
+    pub runs: usize,
+    /// The paper's value for the same scene (Tables 3, 5-7).
+    pub paper: Option<f64>,
+}
+
+/// A whole table: our rows and the paper's published rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableReport {
+    pub number: u8,
+    pub rows: Vec<TableRow>,
+    pub published: Vec<PublishedRow>,
+}
+
+/// `(series, column) -> values over seeds` of one results.csv.
+fn read_results(path: &Path) -> Result<BTreeMap<(String, String), Vec<f64>>, TablesError> {
+    let bad = |e: csv::Error| super::input(path, e);
+    let mut r = csv::Reader::from_path(path).map_err(bad)?;
+    let header = r.headers().map_err(bad)?.clone();
+    let series_col = header.iter().position(|h| h == "series");
+    let mut out: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
+    for rec in r.records() {
+        let rec = rec.map_err(bad)?;
+        let series = series_col.and_then(|i| rec.get(i)).unwrap_or_default().to_string();
+        for (h, v) in header.iter().zip(rec.iter()) {
+            if let Ok(x) = v.parse::<f64>() {
+                if x.is_finite() {
+                    out.entry((series.clone(), h.to_string())).or_default().push(x);
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The rows of `spec` from `(scene, results.csv)` pairs.
+pub fn collect(
+    spec: &TableSpec,
+    results: &[(String, PathBuf)],
+) -> Result<TableReport, TablesError> {
+    let published = published::parse(published::source(spec.number).unwrap_or_default());
+    let mut rows = Vec::new();
+    for (scene, csv) in results {
+        let values = read_results(csv)?;
+        let paper_scene = published::paper_scene(scene).filter(|_| spec.same_scenes);
+        for s in &spec.series {
+            for m in &spec.metrics {
+                let column = m.ours.replace("{p}", &s.prefix);
+                let got = values.get(&(s.name.clone(), column.clone()));
+                let runs = got.map_or(0, Vec::len);
+                let ours =
+                    got.filter(|v| !v.is_empty()).map(|v| v.iter().sum::<f64>() / v.len() as f64);
+                let paper = match (&paper_scene, &s.paper) {
+                    (Some(ps), Some((method, keys))) => {
+                        let keys: Vec<(&str, &str)> =
+                            keys.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
+                        published::lookup(&published, ps, method, &keys, m.paper)
+                    }
+                    _ => None,
+                };
+                rows.push(TableRow {
+                    scene: scene.clone(),
+                    method: s.name.clone(),
+                    counterpart: s.paper.as_ref().map(|(m, _)| m.clone()).unwrap_or_default(),
+                    metric: m.paper.to_string(),
+                    column,
+                    ours,
+                    runs,
+                    paper,
+                });
+            }
+        }
+    }
+    Ok(TableReport { number: spec.number, rows, published })
+}
+
+fn cell(v: Option<f64>) -> String {
+    v.map_or_else(|| "-".to_string(), |x| format!("{x:.3}"))
+}
+
+impl TableReport {
+    /// The tidy CSV: one row per (scene, method, metric), ours and the paper's.
+    pub fn csv(&self) -> String {
+        let mut s = String::from("table,scene,method,counterpart,metric,column,ours,runs,paper\n");
+        for r in &self.rows {
+            let f = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
+            let _ = writeln!(
+                s,
+                "{},{},\"{}\",\"{}\",{},{},{},{},{}",
+                self.number,
+                r.scene,
+                r.method,
+                r.counterpart,
+                r.metric,
+                r.column,
+                f(r.ours),
+                r.runs,
+                f(r.paper)
+            );
+        }
+        s
+    }
+
+    /// Markdown: ours (with the paper's value beside each where it has the scene), then the
+    /// paper's own rows.
+    pub fn markdown(&self, spec: &TableSpec) -> String {
+        let mut s =
+            format!("# Table {}: {}\n\n## Ours (simulated scenes)\n\n", spec.number, spec.title);
+        let metrics: Vec<String> = spec.metrics.iter().map(|m| m.ours.clone()).collect();
+        s.push_str("| scene | method | paper's counterpart |");
+        for m in &spec.metrics {
+            let _ = write!(s, " {} |", m.ours.replace("{p}", ""));
+            if spec.same_scenes {
+                let _ = write!(s, " paper |");
+            }
+        }
+        let per = if spec.same_scenes { 2 } else { 1 };
+        let _ = writeln!(s, "\n|---|---|---|{}", "---|".repeat(per * metrics.len()));
+        let mut keyed: BTreeMap<(usize, usize), Vec<&TableRow>> = BTreeMap::new();
+        let scene_order: Vec<&String> = {
+            let mut v: Vec<&String> = Vec::new();
+            for r in &self.rows {
+                if !v.contains(&&r.scene) {
+                    v.push(&r.scene);
+                }
+            }
+            v
+        };
+        for r in &self.rows {
+            let si = scene_order.iter().position(|x| **x == r.scene).unwrap_or(0);
+            let mi = spec.series.iter().position(|x| x.name == r.method).unwrap_or(0);
+            keyed.entry((si, mi)).or_default().push(r);
+        }
+        for ((si, mi), rs) in &keyed {
+            let counterpart = spec.series[*mi].paper.as_ref().map_or("", |(m, _)| m.as_str());
+            let _ =
+                write!(s, "| {} | {} | {} |", scene_order[*si], spec.series[*mi].name, counterpart);
+            for r in rs {
+                let _ = write!(s, " {} |", cell(r.ours));
+                if spec.same_scenes {
+                    let _ = write!(s, " {} |", cell(r.paper));
+                }
+            }
+            s.push('\n');
+        }
+        s.push_str("\n## The paper's (its datasets and learned networks)\n\n");
+        s.push_str(&published_markdown(&self.published));
+        s
+    }
+
+    /// Writes `tableN.csv` and `tableN.md` under `out`.
+    pub fn write(&self, spec: &TableSpec, out: &Path) -> Result<(), TablesError> {
+        std::fs::create_dir_all(out)?;
+        std::fs::write(out.join(format!("table{}.csv", self.number)), self.csv())?;
+        std::fs::write(out.join(format!("table{}.md", self.number)), self.markdown(spec))?;
+        Ok(())
+    }
+}
+
+/// The paper's rows pivoted: one line per (scene, method, other keys), one column per metric.
+fn published_markdown(rows: &[PublishedRow]) -> String {
+    let mut metrics: Vec<&str> = Vec::new();
+    let mut keys: Vec<&str> = Vec::new();
+    for r in rows {
+        if !metrics.contains(&r.metric.as_str()) {
+            metrics.push(&r.metric);
+        }
+        for k in r.keys.keys() {
+            if !keys.contains(&k.as_str()) {
+                keys.push(k);
+            }
+        }
+    }
+    let mut lines: Vec<(Vec<String>, BTreeMap<&str, f64>)> = Vec::new();
+    for r in rows {
+        let mut id = vec![r.scene.clone(), r.method.clone()];
+        id.extend(keys.iter().map(|k| r.keys.get(*k).cloned().unwrap_or_default()));
+        match lines.iter_mut().find(|(i, _)| *i == id) {
+            Some((_, m)) => {
+                m.insert(&r.metric, r.value);
+            }
+            None => lines.push((id, BTreeMap::from([(r.metric.as_str(), r.value)]))),
+        }
+    }
+    let mut s = format!("| scene | method | {} |", keys.join(" | "));
+    if keys.is_empty() {
+        s = "| scene | method |".to_string();
+    }
+    for m in &metrics {
+        let _ = write!(s, " {m} |");
+    }
+    let _ = writeln!(s, "\n|{}", "---|".repeat(2 + keys.len() + metrics.len()));
+    for (id, m) in &lines {
+        let _ = write!(s, "| {} |", id.join(" | "));
+        for k in &metrics {
+            let _ = write!(s, " {} |", cell(m.get(k).copied()));
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// The trade-off plots of a scene (Tables 4 and 6): each y against the x column, one line per
+/// series; a plot that cannot be drawn is reported and skipped.
+pub fn plot(spec: &TableSpec, scene: &str, csv: &Path, out: &Path) {
+    let Some((x, ys)) = &spec.plot else { return };
+    for y in ys {
+        let stem = out.join(format!("table{}_{scene}_{y}", spec.number));
+        match slammot_reports::plot::plot_from_csv(csv, x, y, Some("series"), &stem) {
+            Ok(files) => {
+                for f in files {
+                    println!("plot: {}", f.display());
+                }
+            }
+            Err(e) => eprintln!("table {} {scene}: plot of {y} skipped: {e}", spec.number),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tables::spec::table;
+
+    #[test]
+    fn rows_average_over_seeds_and_take_the_papers_value_of_the_same_scene() {
+        let dir = tempfile::tempdir().expect("tmp");
+        let csv = dir.path().join("results.csv");
+        std::fs::write(
+            &csv,
+            "run_index,series,odom_ate_mean_m,odom_ate_rmse_m\n0,feature odometry (LeGO-LOAM recipe),1.0,2.0\n\
+             1,feature odometry (LeGO-LOAM recipe),3.0,\n",
+        )
+        .expect("write");
+        let spec = table(3).expect("table 3");
+        let rep = collect(&spec, &[("t_junction".into(), csv)]).expect("collect");
+        let r = &rep.rows[0];
+        assert_eq!(
+            (r.method.as_str(), r.metric.as_str()),
+            ("feature odometry (LeGO-LOAM recipe)", "ate_mean_m")
+        );
+        assert_eq!((r.ours, r.runs), (Some(2.0), 2));
+        let paper =
+            published::lookup(&rep.published, "OPV2V t_junction", "LeGO-LOAM", &[], "ate_mean_m");
+        assert!(paper.is_some() && r.paper == paper, "{:?} vs {paper:?}", r.paper);
+        assert_eq!(rep.rows[1].runs, 1, "an empty cell is not a value");
+        // A series no run reported has no value, and says so.
+        let missing = rep.rows.iter().find(|r| r.method == "all-raw").expect("row");
+        assert_eq!((missing.ours, missing.runs), (None, 0));
+        let md = rep.markdown(&spec);
+        assert!(
+            md.contains("| t_junction | feature odometry (LeGO-LOAM recipe) | LeGO-LOAM | 2.000 |"),
+            "{md}"
+        );
+        assert!(md.contains("## The paper's"), "{md}");
+        assert!(rep.csv().lines().count() == rep.rows.len() + 1);
+    }
+}
