@@ -10,7 +10,10 @@
 //!      |
 //!      +--> slam::odometry: the pose of each sweep in the CAV's map frame (icp, KISS-ICP)
 //!      |
-//!      +--> (place recognition, relative pose, factor graph, tracking: later stages)
+//!      +--> slam: place recognition, relative pose, the cooperative pose graph
+//!      |
+//!      +--> tracking: the joint factor graph of ego keyframe poses and object states
+//!                     (CE C-SLAMMOT back end), a Kalman baseline, track management
 //!
 //!  geometry:   Pose2 (SE(2)), Pose3 (SE(2) + height), Se3, OrientedBox / Box3, BEV IoU;
 //!              lie: Exp / Log, adjoints, Jacobians, covariance propagation (SE(2), SE(3))
@@ -29,5 +32,6 @@ pub mod geometry;
 pub mod localization;
 pub mod perception;
 pub mod slam;
+pub mod tracking;
 
 pub use geometry::{bev_iou, Box3, LidarPoint, OrientedBox, PointCloud, Pose2, Pose3, Se3};
