@@ -32,6 +32,7 @@ pub struct KalmanParams {
     pub acceleration_sigma_mps2: f64,
     /// Standard deviation of a new track's velocity (mean 0), per axis [m/s].
     pub birth_velocity_sigma_mps: f64,
+    /// Births, confirmation and deletion of tracks.
     pub management: ManagementParams,
 }
 

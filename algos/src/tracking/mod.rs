@@ -97,13 +97,16 @@ pub struct TrackerFrame {
 pub struct Track {
     /// Stable identity from 1, never reused.
     pub id: u32,
+    /// Box centre in the map frame [m].
     pub x_m: f64,
     pub y_m: f64,
+    /// Heading in the map frame [rad].
     pub yaw_rad: f64,
     /// Signed speed along the heading [m/s].
     pub speed_mps: f64,
     /// Counter-clockwise turn rate [rad/s] (0 for trackers without one).
     pub yaw_rate_radps: f64,
+    /// Box size, the mean over the associated detections [m].
     pub length_m: f64,
     pub width_m: f64,
     /// Frames with an associated detection since birth.

@@ -53,6 +53,7 @@ pub struct JointGraphParams {
     /// The fastest object: a track with one detection takes the nearest detection within
     /// `max_object_speed_mps * dt` as the warm start of its second state [m/s].
     pub max_object_speed_mps: f64,
+    /// Births, confirmation and deletion of tracks.
     pub management: ManagementParams,
     /// The Levenberg-Marquardt settings (the back end's).
     pub lm: LmParams,

@@ -82,7 +82,8 @@ fn damped_step(
 /// solve to the next (the warm start).
 pub(crate) fn solve(graph: &mut JointGraph, params: &LmParams, lambda: &mut f64) -> SolveReport {
     let dim = graph.dimension();
-    let mut report = SolveReport { iterations: 0, final_cost: graph.linearize().1 };
+    let mut report =
+        SolveReport { iterations: 0, final_cost: graph.cost_at(&graph.ego, &graph.objects) };
     if dim == 0 {
         return report;
     }
