@@ -9,6 +9,7 @@ use slammot_algos::slam::bev::BevParams;
 use slammot_algos::slam::descriptors::DescriptorKind;
 use slammot_algos::slam::features::ExtractorKind;
 use slammot_algos::slam::odometry::OdometryKind;
+use slammot_algos::tracking::TrackerConfig;
 
 /// Where a CAV's odometry takes its motion prior from.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -107,10 +108,15 @@ impl PlaceConfig {
     }
 }
 
-/// `[tracking]`: no keys yet.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct TrackingConfig {}
+/// `[tracking]`: the tracker every perception ego runs on its fused detections (registry:
+/// [`TrackerConfig`], `kind = "joint-graph"` or `"kalman-cv"` with that tracker's parameters);
+/// an empty or absent section: no tracking. It needs `[slam] odometry` (the tracker's ego poses
+/// and keyframes).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[serde(transparent)]
+pub struct TrackingConfig {
+    pub tracker: Option<TrackerConfig>,
+}
 
 impl SlamConfig {
     pub fn from_table(t: &toml::Table) -> Result<Self, SectionError> {
@@ -132,15 +138,29 @@ impl SlamConfig {
 
 impl TrackingConfig {
     pub fn from_table(t: &toml::Table) -> Result<Self, SectionError> {
-        from_section(t, "tracking").map_err(|e| {
-            SectionError::new(
-                e.key,
-                format!(
-                    "[tracking] has no keys yet (its stage is not built); remove it ({})",
-                    e.message
-                ),
-            )
-        })
+        if t.is_empty() {
+            return Ok(Self::default());
+        }
+        let tracker: TrackerConfig = from_section(t, "tracking").map_err(|e| {
+            let kinds = ["joint-graph", "kalman-cv"].join(", ");
+            let message = if t.contains_key("kind") {
+                e.message
+            } else {
+                "a tracker needs `kind`".to_string()
+            };
+            let key = if t.contains_key("kind") { e.key } else { "tracking.kind".to_string() };
+            SectionError::new(key, format!("{message} (kind: one of {kinds}, with its keys)"))
+        })?;
+        tracker.validate().map_err(|m| {
+            let field = m.split([' ', '=']).next().unwrap_or_default().to_string();
+            SectionError::new(format!("tracking.{field}"), m)
+        })?;
+        Ok(Self { tracker: Some(tracker) })
+    }
+
+    /// Whether a tracker runs.
+    pub fn is_on(&self) -> bool {
+        self.tracker.is_some()
     }
 }
 
@@ -173,10 +193,17 @@ mod tests {
     }
 
     #[test]
-    fn tracking_refuses_any_key_by_name() {
-        assert!(TrackingConfig::from_table(&toml::Table::new()).is_ok());
-        let e = TrackingConfig::from_table(&table("gate_m = 2.0")).expect_err("no keys yet");
-        assert_eq!(e.key, "tracking.gate_m");
-        assert!(e.message.contains("no keys yet"), "{}", e.message);
+    fn tracking_reads_its_tracker_and_names_what_is_wrong() {
+        assert!(!TrackingConfig::from_table(&toml::Table::new()).expect("empty").is_on());
+        let c = TrackingConfig::from_table(&table("kind = \"kalman-cv\"")).expect("valid");
+        assert_eq!(c.tracker.as_ref().map(|t| t.name()), Some("kalman-cv"));
+        let e = TrackingConfig::from_table(&table("gate_m = 2.0")).expect_err("no kind");
+        assert_eq!(e.key, "tracking.kind");
+        let e = TrackingConfig::from_table(&table("kind = \"sort\"")).expect_err("unknown");
+        assert_eq!(e.key, "tracking.kind");
+        assert!(e.message.contains("joint-graph, kalman-cv"), "{}", e.message);
+        let e = TrackingConfig::from_table(&table("kind = \"joint-graph\"\nbogus_m = 1.0"))
+            .expect_err("unknown key");
+        assert_eq!(e.key, "tracking.bogus_m");
     }
 }

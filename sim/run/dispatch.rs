@@ -43,6 +43,7 @@ impl Sim<'_> {
                 Estimate::CooperativePose(p) => self.cslam_log.record(cav, *p),
                 Estimate::InterVehicle(e) => self.evaluate_inter_vehicle(cav, *e),
                 Estimate::PlaceDistances(d) => self.inter_vehicle_log.place.push((cav, *d)),
+                Estimate::Tracks(t) => self.evaluate_tracks(cav, *t),
             }
         }
     }
@@ -63,7 +64,7 @@ impl Sim<'_> {
 
     /// The ground truth ego `cav` is judged against at `t`: every other vehicle and parked car
     /// inside its detection area, in world coordinates.
-    fn ground_truth_boxes(
+    pub(super) fn ground_truth_boxes(
         &self,
         cav: usize,
         t: SimTime,

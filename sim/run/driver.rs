@@ -191,6 +191,10 @@ pub(super) struct Sim<'a> {
     pub cslam_log: OdometryLog,
     /// Every inter-vehicle attempt of the cooperative SLAM egos, judged.
     pub inter_vehicle_log: super::cslam_eval::InterVehicleLog,
+    /// The tracker's ego poses (same frames as the odometry's).
+    pub track_log: OdometryLog,
+    /// The tracks of every tracking ego's frame against ground truth.
+    pub tracking: super::tracking_eval::TrackingLog,
     /// Recording and scan exports (see [`super::sinks`]).
     pub sinks: Vec<Box<dyn Sink>>,
     pub end: SimTime,
@@ -271,6 +275,8 @@ impl<'a> Sim<'a> {
             odometry_log: OdometryLog::default(),
             cslam_log: OdometryLog::default(),
             inter_vehicle_log: Default::default(),
+            track_log: OdometryLog::default(),
+            tracking: Default::default(),
             sinks,
             end: SimTime::ZERO + SimDuration::from_secs_f64(scn.scenario.duration_s),
             failure: None,

@@ -54,12 +54,14 @@ impl Sim<'_> {
                 self.sensor_log.gnss_fixes.get(c).cloned().unwrap_or_default();
             let odometry = self.cav_trajectory(c);
             let cslam = self.trajectory_of(PoseLog::Cooperative, c);
+            let tracking = self.trajectory_of(PoseLog::Tracking, c);
             // Ground truth at the ground-truth instants and at every estimate's own stamp, so
             // that evo associates each estimate with its exact truth.
             let mut times: Vec<u64> = self.tallies.ground_truth_times.iter().map(|t| t.0).collect();
             times.extend(gnss.iter().map(|p| p.t_ns));
             times.extend(odometry.estimate.iter().map(|(t, _)| *t));
             times.extend(cslam.estimate.iter().map(|(t, _)| *t));
+            times.extend(tracking.estimate.iter().map(|(t, _)| *t));
             times.sort_unstable();
             times.dedup();
             let gt: Vec<StampedPose> = times
@@ -70,7 +72,12 @@ impl Sim<'_> {
                 let p = tum.join(format!("{}_{suffix}.txt", cav.name));
                 write_with(&p, |b| write_tum(b, &poses).map_err(|e| e.to_string()))?;
             }
-            for (log, traj) in [(PoseLog::Odometry, &odometry), (PoseLog::Cooperative, &cslam)] {
+            let logs = [
+                (PoseLog::Odometry, &odometry),
+                (PoseLog::Cooperative, &cslam),
+                (PoseLog::Tracking, &tracking),
+            ];
+            for (log, traj) in logs {
                 if !self.pose_log(log).of(c).is_empty() {
                     let p = tum.join(format!("{}_{}.txt", cav.name, log.prefix()));
                     write_with(&p, |b| {

@@ -22,6 +22,7 @@
 
 mod cav;
 mod cslam_eval;
+mod tracking_eval;
 mod dispatch;
 mod driver;
 mod error;

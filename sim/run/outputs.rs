@@ -22,6 +22,7 @@ impl Sim<'_> {
         self.odometry_metrics(&mut m);
         self.inter_vehicle_metrics(&mut m);
         self.place_recognition_metrics(&mut m);
+        self.tracking_metrics(&mut m);
         for kind in MessageKind::ALL {
             let Some(o) = self.outcomes.kinds.get(&(kind as u64)) else { continue };
             if o.messages_offered == 0 {
@@ -90,9 +91,11 @@ impl Sim<'_> {
             .map_err(|err| RunError::Io { path: dir.join("channel_overall.csv"), err })?;
         write_file(dir, "channel_overall.csv", &overall)?;
         write_file(dir, "metrics.csv", metrics_csv(metrics).as_bytes())?;
-        for (log, file) in
-            [(PoseLog::Odometry, "odometry.csv"), (PoseLog::Cooperative, "cslam.csv")]
-        {
+        for (log, file) in [
+            (PoseLog::Odometry, "odometry.csv"),
+            (PoseLog::Cooperative, "cslam.csv"),
+            (PoseLog::Tracking, "track_ego.csv"),
+        ] {
             if let Some(csv) = self.trajectory_csv(log) {
                 write_file(dir, file, csv.as_bytes())?;
             }
@@ -100,6 +103,7 @@ impl Sim<'_> {
         if let Some(csv) = self.inter_vehicle_csv() {
             write_file(dir, "cslam_attempts.csv", csv.as_bytes())?;
         }
+        self.write_tracks(dir)?;
         self.write_exports(dir)?;
         if self.scn.output.run_plots {
             self.write_plots(dir)?;
@@ -128,7 +132,7 @@ fn metrics_csv(m: &Metrics) -> String {
 }
 
 impl Sim<'_> {
-    fn eval_frame_ns(&self) -> u64 {
+    pub(super) fn eval_frame_ns(&self) -> u64 {
         Self::period(self.scn.sensors.lidar.frame_rate_hz).0.max(1)
     }
 

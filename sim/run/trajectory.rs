@@ -91,12 +91,19 @@ impl Sim<'_> {
         self.trajectory_of(PoseLog::Odometry, cav)
     }
 
+    /// The world pose of CAV `cav`'s map frame: the true pose of its odometry's first sweep
+    /// (the map frame of every pose log).
+    pub fn map_origin(&self, cav: usize) -> Option<Pose2> {
+        let first = self.odometry_log.of(cav).first()?;
+        self.true_pose(cav, first.stamp_ns)
+    }
+
     /// CAV `cav`'s poses of `log` anchored at its first sweep's true pose (the map frame of
-    /// both logs), with the ground truth at every estimate's stamp.
+    /// every log), with the ground truth at every estimate's stamp.
     pub fn trajectory_of(&self, log: PoseLog, cav: usize) -> CavTrajectory {
         let log = self.pose_log(log).of(cav);
         let mut out = CavTrajectory::default();
-        let Some(first) = log.first().and_then(|e| self.true_pose(cav, e.stamp_ns)) else {
+        let Some(first) = self.map_origin(cav) else {
             return out;
         };
         let h = self.scn.sensors.lidar.mount_height_m;
@@ -159,6 +166,9 @@ pub enum PoseLog {
     /// The cooperative SLAM back end's online estimate (metrics `cslam_*`, `cslam.csv`,
     /// `tum/<cav>_cslam.txt`).
     Cooperative,
+    /// The tracker's ego pose at every fused frame (the joint graph with the objects in it:
+    /// metrics `track_ego_*`, `track_ego.csv`, `tum/<cav>_track_ego.txt`).
+    Tracking,
 }
 
 impl PoseLog {
@@ -167,8 +177,11 @@ impl PoseLog {
         match self {
             PoseLog::Odometry => "odom",
             PoseLog::Cooperative => "cslam",
+            PoseLog::Tracking => "track_ego",
         }
     }
+
+    pub const ALL: [PoseLog; 3] = [PoseLog::Odometry, PoseLog::Cooperative, PoseLog::Tracking];
 }
 
 impl Sim<'_> {
@@ -176,6 +189,7 @@ impl Sim<'_> {
         match log {
             PoseLog::Odometry => &self.odometry_log,
             PoseLog::Cooperative => &self.cslam_log,
+            PoseLog::Tracking => &self.track_log,
         }
     }
 
@@ -185,8 +199,9 @@ impl Sim<'_> {
 
     /// Odometry and cooperative SLAM metrics.
     pub fn odometry_metrics(&self, m: &mut crate::sweep::Metrics) {
-        self.pose_metrics(PoseLog::Odometry, m);
-        self.pose_metrics(PoseLog::Cooperative, m);
+        for log in PoseLog::ALL {
+            self.pose_metrics(log, m);
+        }
     }
 
     /// Metrics of `log`: `<prefix>_<metric>` the mean over the egos that have estimates (counts
@@ -201,6 +216,7 @@ impl Sim<'_> {
         let is_ego = |c: usize| match log {
             PoseLog::Odometry => self.stacks[c].is_ego(),
             PoseLog::Cooperative => self.stacks[c].is_slam_ego(),
+            PoseLog::Tracking => self.stacks[c].is_tracking_ego(),
         };
         let egos: Vec<&TrajectoryErrors> = (0..self.cavs.len())
             .filter(|&c| is_ego(c) && errors[c].sweeps > 0)
@@ -227,7 +243,8 @@ impl Sim<'_> {
         }
     }
 
-    /// `odometry.csv` (or `cslam.csv`), one row per CAV; `None` when the log is empty.
+    /// `odometry.csv` (or `cslam.csv`, `track_ego.csv`), one row per CAV; `None` when the log
+    /// is empty.
     pub fn trajectory_csv(&self, log: PoseLog) -> Option<String> {
         if self.pose_log(log).is_empty() {
             return None;

@@ -46,6 +46,13 @@ pub fn scenario(c: &mut Checks, r: &RawScenario, file_name: &str) -> Scenario {
             ),
         );
     }
+    if s.tracking.is_on() && s.slam.odometry.is_none() {
+        c.fail(
+            "tracking.kind",
+            "the tracker's ego poses and keyframes come from every CAV's own odometry: set \
+             [slam] odometry (icp or feature)",
+        );
+    }
     let p = &s.perception;
     if p.pose == PoseSourceKind::Slam && s.slam.odometry.is_none() {
         c.fail(

@@ -6,6 +6,7 @@ use super::cslam::CooperativeSlam;
 use super::local::LocalStages;
 use super::odometry::LocalOdometry;
 use super::perception::{state::PerceptionState, CooperativePerception};
+use super::tracking::TrackingStage;
 use super::VehicleStack;
 use crate::kernel::RngStreams;
 use crate::local::LocalProducts;
@@ -82,6 +83,9 @@ pub fn build_stacks(
                     own_size_m: c.size_m,
                     state: PerceptionState::default(),
                 },
+                tracking: (scn.tracking.tracker.as_ref())
+                    .filter(|_| local.odometry.is_some() && (all || cfg.egos.contains(&c.name)))
+                    .map(TrackingStage::new),
                 pending_sweep: None,
             }
         })

@@ -15,6 +15,8 @@
 //!  on_message         coop: answer requests, store replies and data
 //!  on_timer(Select)   coop: choose among the replies (messages)
 //!  on_timer(Fuse)     coop: fuse and decode -> detections estimate
+//!                     6. tracking: the fused detections, the sweep's odometry pose and the
+//!                        cooperative SLAM's keyframe pose -> tracks estimate
 //! ```
 
 use super::io::{Estimate, SensorInput, StackOutput, Timer};
@@ -77,16 +79,23 @@ impl VehicleStack {
                 messages: self.cslam.as_mut().map(|c| c.select(stamp_ns)).unwrap_or_default(),
                 ..StackOutput::default()
             },
-            Timer::Fuse { stamp_ns } => StackOutput {
-                estimates: self
-                    .perception
-                    .fuse_frame(stamp_ns)
-                    .map(Estimate::Detections)
-                    .into_iter()
-                    .collect(),
-                ..StackOutput::default()
-            },
+            Timer::Fuse { stamp_ns } => self.fuse(stamp_ns),
         }
+    }
+
+    /// As ego: the fused detections of the frame `stamp_ns` and, 6. what the tracker makes of
+    /// them.
+    fn fuse(&mut self, stamp_ns: u64) -> StackOutput {
+        let mut out = StackOutput::default();
+        let Some(d) = self.perception.fuse_frame(stamp_ns) else { return out };
+        if let Some(t) = &mut self.tracking {
+            let indirect = self.cslam.as_ref().and_then(|c| c.indirect_pose(stamp_ns));
+            if let Some(tracks) = t.on_detections(&d, indirect) {
+                out.estimates.push(Estimate::Tracks(Box::new(tracks)));
+            }
+        }
+        out.estimates.insert(0, Estimate::Detections(d));
+        out
     }
 
     /// The odometry estimates of sweeps up to `stamp_ns` (at its sweep's end), and what the
@@ -96,6 +105,9 @@ impl VehicleStack {
         let estimates = self.odometry.as_mut().map(|o| o.take(stamp_ns)).unwrap_or_default();
         for e in estimates {
             self.pose.on_estimate(e.stamp_ns, e.pose.planar());
+            if let Some(t) = &mut self.tracking {
+                t.on_odometry(&e);
+            }
             out.estimates.push(Estimate::Pose(Box::new(e)));
             if let Some(c) = &mut self.cslam {
                 let more = c.on_odometry(now_ns, &e, &self.perception.state.last_fused_from);

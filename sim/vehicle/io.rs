@@ -88,7 +88,7 @@ pub struct DetectionEstimate {
     pub cloud: Arc<PointCloud>,
 }
 
-/// What the stack estimates, for evaluation (detections and the own pose; tracks to come).
+/// What the stack estimates, for evaluation (detections, the own pose, tracks).
 #[derive(Debug, Clone)]
 pub enum Estimate {
     Detections(DetectionEstimate),
@@ -104,6 +104,8 @@ pub enum Estimate {
     /// A neighbour's descriptor distances of all its keyframes to one ego query (what its
     /// reply chose the best of), for the place-recognition metrics.
     PlaceDistances(Box<PlaceDistances>),
+    /// The tracker's confirmed tracks and ego pose of one fused frame (map frame).
+    Tracks(Box<super::tracking::TrackEstimate>),
 }
 
 /// The distances a neighbour computed for one descriptor query.

@@ -8,10 +8,11 @@
 //!                          | pose source:   the pose the CAV believes (oracle, noisy, ...)  |
 //!                          | cooperative:   selection exchange -> fusion -> detections      |
 //!                          |                place query -> relative pose -> pose graph      |
+//!                          |                fused detections -> tracker (joint graph)       |
 //!                          +---------------------------------------------------------------+
 //!                         /                            |                  \
 //!            messages to send                   timers to set        estimates (detections, the
-//!                                                                     odometry pose; tracks to come)
+//!                                                                     poses, tracks)
 //! ```
 //!
 //! The run owns world, truth, channel, evaluation and outputs; it hands each stack its own
@@ -26,6 +27,7 @@ pub mod io;
 pub mod local;
 pub mod odometry;
 pub mod perception;
+pub mod tracking;
 
 pub use build::{build_stacks, detector, CavSpec};
 pub use io::{DetectionEstimate, Estimate, Outgoing, SensorInput, StackOutput, SweepInput, Timer};
@@ -46,6 +48,8 @@ pub struct VehicleStack {
     perception: CooperativePerception,
     /// Cooperative SLAM (with odometry): the pose graph as ego, answers as neighbour.
     cslam: Option<cslam::CooperativeSlam>,
+    /// The tracker, in every perception ego of a scenario with `[tracking]` and odometry.
+    tracking: Option<tracking::TrackingStage>,
     /// The sweep waiting for its front end.
     pending_sweep: Option<SweepInput>,
 }
@@ -58,6 +62,11 @@ impl VehicleStack {
     /// Whether this CAV runs the cooperative SLAM back end (its `cslam_*` metrics).
     pub fn is_slam_ego(&self) -> bool {
         self.cslam.as_ref().is_some_and(|c| c.is_ego)
+    }
+
+    /// Whether this CAV tracks objects (its `mota`, `track_*` metrics).
+    pub fn is_tracking_ego(&self) -> bool {
+        self.tracking.is_some()
     }
 
     /// The BEV area the stack detects in (its sensor frame): where its detections are judged.

@@ -39,7 +39,8 @@ use slammot_algos::slam::descriptors::Descriptor;
 use slammot_algos::slam::features::FeatureMatcher;
 use slammot_algos::slam::odometry::OdometryEstimate;
 use slammot_algos::slam::relative_pose::RelativePoseEstimator;
-use slammot_algos::Se3;
+use slammot_algos::geometry::lie::Covariance;
+use slammot_algos::{Pose2, Se3};
 use std::collections::{BTreeMap, VecDeque};
 use std::sync::Arc;
 
@@ -140,6 +141,21 @@ impl CooperativeSlam {
         ids.sort_unstable();
         ids.dedup();
         ids
+    }
+
+    /// As ego, once the graph holds an inter-vehicle factor: its estimate of keyframe
+    /// `stamp_ns` with the inter-vehicle factor's floors as standard deviations, the indirect
+    /// ego pose the tracker's eq. 4 factor takes (see `vehicle::tracking` for what this
+    /// simplifies).
+    pub fn indirect_pose(&self, stamp_ns: u64) -> Option<(Pose2, Covariance<3>)> {
+        if !self.is_ego || self.graph.inter_vehicle_factors() == 0 {
+            return None;
+        }
+        let pose = self.graph.keyframe_pose(stamp_ns)?;
+        let s = self.cfg.inter_vehicle_sigma_floor_m;
+        let y = self.cfg.inter_vehicle_sigma_yaw_floor_deg.to_radians();
+        let cov = Covariance::<3>::from_diagonal(&nalgebra::Vector3::new(s * s, s * s, y * y));
+        Some((pose, cov))
     }
 
     /// Releases the keyframe data of `stamp_ns` (and drops any older that never came due).
