@@ -8,7 +8,7 @@ use super::state::ObjectState;
 use crate::geometry::lie::{LieGroup, Tangent};
 use crate::geometry::Pose2;
 use crate::slam::backend::{BetweenFactor, InterVehicleFactor, PriorFactor, RobustKernel};
-use nalgebra::{DMatrix, DVector, Dim, Matrix, RawStorage};
+use nalgebra::{DMatrix, DVector, Dim, Matrix, RawStorage, SMatrix, SVector};
 
 /// A factor of the graph with the indices of its variables (ego poses and object states are
 /// indexed separately).
@@ -156,6 +156,37 @@ impl JointGraph {
         (Linearized { residual, weight: info * w, blocks }, cost)
     }
 
+    /// `rho(|e|_Omega)` of a fixed factor at `(ego, objects)`, without its Jacobians.
+    fn factor_cost(factor: &JointFactor, ego: &[Pose2], objects: &[ObjectState]) -> f64 {
+        fn rho<const R: usize>(
+            e: &SVector<f64, R>,
+            info: &SMatrix<f64, R, R>,
+            kernel: RobustKernel,
+        ) -> f64 {
+            kernel.cost((e.transpose() * info * e)[0].max(0.0).sqrt())
+        }
+        match factor {
+            JointFactor::EgoPrior { ego: i, f } => {
+                rho(&f.residual(&ego[*i]), &f.information, f.kernel)
+            }
+            JointFactor::Odometry { from, to, f } => {
+                rho(&f.residual(&ego[*from], &ego[*to]), &f.information, f.kernel)
+            }
+            JointFactor::InterVehicle { ego: i, f } => {
+                rho(&f.residual(&ego[*i]), &f.information, f.kernel)
+            }
+            JointFactor::ObjectPrior { object, f } => {
+                rho(&f.residual(&objects[*object]), &f.information, RobustKernel::None)
+            }
+            JointFactor::Motion { from, to, f } => {
+                rho(&f.residual(&objects[*from], &objects[*to]), &f.information, RobustKernel::None)
+            }
+            JointFactor::Velocity { from, to, f } => {
+                rho(&f.residual(&objects[*from], &objects[*to]), &f.information, RobustKernel::None)
+            }
+        }
+    }
+
     /// Every factor linearised at the current estimate, the perception factors the mixtures
     /// choose there included; with the total cost.
     pub fn linearize(&self) -> (Vec<Linearized>, f64) {
@@ -190,8 +221,7 @@ impl JointGraph {
 
     /// The total cost at `(ego, objects)` (mixtures re-chosen there).
     pub fn cost_at(&self, ego: &[Pose2], objects: &[ObjectState]) -> f64 {
-        let fixed: f64 =
-            self.factors.iter().map(|f| Self::linearize_factor(f, ego, objects).1).sum();
+        let fixed: f64 = self.factors.iter().map(|f| Self::factor_cost(f, ego, objects)).sum();
         fixed + self.groups.iter().map(|g| g.select(ego, objects).1).sum::<f64>()
     }
 
