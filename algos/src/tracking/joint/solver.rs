@@ -4,14 +4,16 @@
 //!
 //! ```text
 //!  linearise every factor at X, the mixtures choosing their components there -> H, g, cost(X)
-//!  loop: solve (H + lambda I) d = -g  (faer sparse Cholesky, AMD ordering)
+//!  loop: solve (H + lambda I) d = -g  (faer sparse Cholesky, AMD ordering; the pattern holds
+//!        every perception factor a mixture could choose, so one symbolic factorisation
+//!        serves the whole solve)
 //!        X' = X (+) d;  cost(X') with the mixtures re-chosen at X'
 //!        cost(X') <= cost(X): accept, lambda /= factor, next iteration
 //!        else:                lambda *= factor, retry (until lambda > lambda_max: stop)
 //!  stop when the decrease is below the relative or absolute tolerance
 //! ```
 
-use super::graph::{JointGraph, Linearized};
+use super::graph::{JointGraph, Linearized, Var};
 use crate::slam::backend::LmParams;
 use faer::linalg::solvers::SolveCore;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
@@ -56,6 +58,19 @@ fn assemble(
             }
         }
     }
+    // Explicit zeros where any mixture could put a perception factor, so that the pattern,
+    // and with it the symbolic factorisation, stays the same through one solve.
+    for group in &graph.groups {
+        let oe = graph.offset(Var::Ego(group.ego));
+        for &object in &group.objects {
+            let oo = graph.offset(Var::Object(object));
+            for c in 0..3 {
+                for r in 0..5 {
+                    triplets.push(Triplet::new(oo + r, oe + c, 0.0));
+                }
+            }
+        }
+    }
     (triplets, gradient)
 }
 
@@ -66,11 +81,19 @@ fn damped_step(
     triplets: &[Triplet<usize, usize, f64>],
     gradient: &[f64],
     lambda: f64,
+    symbolic: &mut Option<SymbolicLlt<usize>>,
 ) -> Option<Vec<f64>> {
     let mut t = triplets.to_vec();
     t.extend((0..dim).map(|i| Triplet::new(i, i, lambda)));
     let h = SparseColMat::try_new_from_triplets(dim, dim, &t).ok()?;
-    let symbolic = SymbolicLlt::try_new(h.symbolic(), Side::Lower).ok()?;
+    let symbolic = match symbolic {
+        Some(s) => s.clone(),
+        None => {
+            let s = SymbolicLlt::try_new(h.symbolic(), Side::Lower).ok()?;
+            *symbolic = Some(s.clone());
+            s
+        }
+    };
     let llt = Llt::try_new_with_symbolic(symbolic, h.as_ref(), Side::Lower).ok()?;
     let mut rhs = Mat::from_fn(dim, 1, |i, _| -gradient[i]);
     llt.solve_in_place_with_conj(Conj::No, rhs.as_mut());
@@ -88,11 +111,13 @@ pub(crate) fn solve(graph: &mut JointGraph, params: &LmParams, lambda: &mut f64)
         return report;
     }
     *lambda = lambda.max(params.lambda_initial);
+    // The pattern is the same at every iteration (see `assemble`): one symbolic factorisation.
+    let mut symbolic = None;
     'outer: while report.iterations < params.max_iterations {
         let (lins, cost) = graph.linearize();
         let (triplets, gradient) = assemble(graph, &lins);
         while *lambda <= params.lambda_max {
-            if let Some(d) = damped_step(dim, &triplets, &gradient, *lambda) {
+            if let Some(d) = damped_step(dim, &triplets, &gradient, *lambda, &mut symbolic) {
                 let (ego, objects) = graph.retract(&d);
                 let candidate = graph.cost_at(&ego, &objects);
                 if candidate.is_finite() && candidate <= cost {
