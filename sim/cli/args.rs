@@ -57,6 +57,9 @@ pub struct TablesArgs {
     /// Seeds, comma separated.
     #[arg(long, value_delimiter = ',', default_value = "1")]
     pub seeds: Vec<u64>,
+    /// Radios (`channel.model`), comma separated: the paper assumes `ideal`.
+    #[arg(long, value_delimiter = ',', default_value = "ideal,80211p")]
+    pub radios: Vec<String>,
     /// Simulated duration of every scene [s] (default: the scene's own).
     #[arg(long)]
     pub duration_s: Option<f64>,

@@ -19,6 +19,7 @@ pub fn run(a: TablesArgs) -> Result<(), CliError> {
         tables: a.tables.clone(),
         scenes: a.scenes.clone(),
         seeds: a.seeds.clone(),
+        radios: a.radios.clone(),
         duration_s: a.duration_s,
         scenario_dir: a.scenario_dir.clone(),
         out: a.out.clone(),

@@ -22,7 +22,6 @@
 
 mod cav;
 mod cslam_eval;
-mod tracking_eval;
 mod dispatch;
 mod driver;
 mod error;
@@ -39,6 +38,7 @@ pub mod sensing;
 pub mod sinks;
 mod sweep_runner;
 mod tallies;
+mod tracking_eval;
 mod trajectory;
 
 pub use driver::{run, run_with, ProgressFn, RunError, RunOptions, RunOutcome, SteppedRun};

@@ -17,8 +17,8 @@
 //! that frame: near below 20 m, mid 20 to 40 m, far 40 m and beyond (the paper's objects 6, 60
 //! and 35 are a short-, a medium- and a long-distance vehicle; it states no bounds).
 
-use super::driver::Sim;
 use super::dispatch::PARKED_ID_BASE;
+use super::driver::Sim;
 use super::error::RunError;
 use crate::kernel::SimTime;
 use crate::vehicle::tracking::TrackEstimate;
@@ -227,19 +227,30 @@ impl Sim<'_> {
                         t.speed_mps,
                     );
                     let (length_m, width_m) = (t.length_m, t.width_m);
-                    hyp_rows.push(TrackRow { frame: f.frame.frame, object, length_m, width_m, score: 1.0 });
+                    hyp_rows.push(TrackRow {
+                        frame: f.frame.frame,
+                        object,
+                        length_m,
+                        width_m,
+                        score: 1.0,
+                    });
                 }
                 for g in &f.frame.ground_truth {
                     let [length_m, width_m] = f.sizes.get(&g.id).copied().unwrap_or([0.0, 0.0]);
-                    gt_rows.push(TrackRow { frame: f.frame.frame, object: *g, length_m, width_m, score: 1.0 });
+                    gt_rows.push(TrackRow {
+                        frame: f.frame.frame,
+                        object: *g,
+                        length_m,
+                        width_m,
+                        score: 1.0,
+                    });
                 }
             }
             for (suffix, rows) in [("tracks", &hyp_rows), ("gt", &gt_rows)] {
                 let p = mot.join(format!("{name}_{suffix}.txt"));
                 let mut buf = Vec::new();
-                write_mot_tracks(&mut buf, rows).map_err(|e| {
-                    io(&p, std::io::Error::other(e.to_string()))
-                })?;
+                write_mot_tracks(&mut buf, rows)
+                    .map_err(|e| io(&p, std::io::Error::other(e.to_string())))?;
                 std::fs::write(&p, buf).map_err(|e| io(&p, e))?;
             }
         }

@@ -9,8 +9,9 @@
 //!  sweep engine (local products shared across the series of a scene)  ->  <out>/tableN/<scene>/
 //!      |  results.csv rows: series x seed
 //!      v
-//!  report: mean over seeds per (scene, series, metric), the paper's counterpart value where the
-//!          paper has the same scene  ->  tableN.csv, tableN.md, tableN_<scene>_<y>.png/.svg
+//!  report: mean over seeds per (scene, series, radio, metric), the paper's counterpart value
+//!          where the paper has the same scene, on the ideal radio (the paper's assumption)
+//!          ->  tableN.csv, tableN.md, tableN_<scene>_<y>.png/.svg
 //! ```
 //!
 //! The paper's values come from its datasets and learned networks; ours from the simulated
@@ -36,6 +37,8 @@ pub struct TablesOptions {
     /// Scenes to run (default: each table's own).
     pub scenes: Option<Vec<String>>,
     pub seeds: Vec<u64>,
+    /// Radios (`channel.model`): the paper assumes `ideal`; `80211p` is the bundled radio.
+    pub radios: Vec<String>,
     /// Shorter scenes (`scenario.duration_s`), for a quick look.
     pub duration_s: Option<f64>,
     /// Folder of the bundled scenes.
@@ -127,6 +130,10 @@ pub fn sweep_source(
     let mut sw = toml::Table::new();
     let seeds = opts.seeds.iter().map(|&s| toml::Value::Integer(s as i64)).collect();
     sw.insert("seeds".into(), toml::Value::Array(seeds));
+    let radios = opts.radios.iter().map(|r| toml::Value::String(r.clone())).collect();
+    let mut grid = toml::Table::new();
+    grid.insert("channel.model".into(), toml::Value::Array(radios));
+    sw.insert("grid".into(), toml::Value::Table(grid));
     sw.insert("series".into(), toml::Value::Array(series));
     t.insert("sweep".into(), toml::Value::Table(sw));
     toml::to_string(&t).map_err(|e| e.to_string())
@@ -188,6 +195,7 @@ mod tests {
             tables: vec![1],
             scenes: None,
             seeds: vec![1, 2],
+            radios: vec!["ideal".into(), "80211p".into()],
             duration_s: Some(2.0),
             scenario_dir: PathBuf::from("scenarios"),
             out: PathBuf::from("out"),
@@ -205,6 +213,8 @@ mod tests {
         let t: toml::Table = toml::from_str(&text).expect("toml");
         assert_eq!(t["scenario"]["duration_s"].as_float(), Some(2.0));
         assert_eq!(t["sweep"]["seeds"].as_array().map(Vec::len), Some(2));
+        let radios = t["sweep"]["grid"]["channel.model"].as_array().map(Vec::len);
+        assert_eq!(radios, Some(2), "every table on both radios");
         assert!(t["output"].get("plots").is_none(), "the scene's plots are dropped");
         assert!(t["perception"].get("policy").is_none(), "the scene's policy is left out");
         assert_eq!(t["perception"]["pose"].as_str(), Some("noisy"), "other keys are kept");

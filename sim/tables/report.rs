@@ -13,6 +13,8 @@ pub struct TableRow {
     pub scene: String,
     /// Our series.
     pub method: String,
+    /// `channel.model` of the runs.
+    pub radio: String,
     /// The paper's method it is the counterpart of (empty: none).
     pub counterpart: String,
     /// The paper's metric name.
@@ -23,7 +25,7 @@ pub struct TableRow {
     pub ours: Option<f64>,
     /// Runs that reported it.
     pub runs: usize,
-    /// The paper's value for the same scene (Tables 3, 5-7).
+    /// The paper's value for the same scene (Tables 3, 5-7), on the ideal radio only.
     pub paper: Option<f64>,
 }
 
@@ -35,25 +37,34 @@ pub struct TableReport {
     pub published: Vec<PublishedRow>,
 }
 
-/// `(series, column) -> values over seeds` of one results.csv.
-fn read_results(path: &Path) -> Result<BTreeMap<(String, String), Vec<f64>>, TablesError> {
+/// `(series, radio, column) -> values over seeds` of one results.csv.
+type Values = BTreeMap<(String, String, String), Vec<f64>>;
+
+fn read_results(path: &Path) -> Result<(Values, Vec<String>), TablesError> {
     let bad = |e: csv::Error| super::input(path, e);
     let mut r = csv::Reader::from_path(path).map_err(bad)?;
     let header = r.headers().map_err(bad)?.clone();
-    let series_col = header.iter().position(|h| h == "series");
-    let mut out: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
+    let col = |name: &str| header.iter().position(|h| h == name);
+    let (series_col, radio_col) = (col("series"), col("channel.model"));
+    let mut out = Values::new();
+    let mut radios = Vec::new();
     for rec in r.records() {
         let rec = rec.map_err(bad)?;
         let series = series_col.and_then(|i| rec.get(i)).unwrap_or_default().to_string();
+        let radio = radio_col.and_then(|i| rec.get(i)).unwrap_or_default().to_string();
+        if !radios.contains(&radio) {
+            radios.push(radio.clone());
+        }
         for (h, v) in header.iter().zip(rec.iter()) {
             if let Ok(x) = v.parse::<f64>() {
                 if x.is_finite() {
-                    out.entry((series.clone(), h.to_string())).or_default().push(x);
+                    let key = (series.clone(), radio.clone(), h.to_string());
+                    out.entry(key).or_default().push(x);
                 }
             }
         }
     }
-    Ok(out)
+    Ok((out, radios))
 }
 
 /// The rows of `spec` from `(scene, results.csv)` pairs.
@@ -64,33 +75,38 @@ pub fn collect(
     let published = published::parse(published::source(spec.number).unwrap_or_default());
     let mut rows = Vec::new();
     for (scene, csv) in results {
-        let values = read_results(csv)?;
-        let paper_scene = published::paper_scene(scene).filter(|_| spec.same_scenes);
-        for s in &spec.series {
-            for m in &spec.metrics {
-                let column = m.ours.replace("{p}", &s.prefix);
-                let got = values.get(&(s.name.clone(), column.clone()));
-                let runs = got.map_or(0, Vec::len);
-                let ours =
-                    got.filter(|v| !v.is_empty()).map(|v| v.iter().sum::<f64>() / v.len() as f64);
-                let paper = match (&paper_scene, &s.paper) {
-                    (Some(ps), Some((method, keys))) => {
-                        let keys: Vec<(&str, &str)> =
-                            keys.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
-                        published::lookup(&published, ps, method, &keys, m.paper)
-                    }
-                    _ => None,
-                };
-                rows.push(TableRow {
-                    scene: scene.clone(),
-                    method: s.name.clone(),
-                    counterpart: s.paper.as_ref().map(|(m, _)| m.clone()).unwrap_or_default(),
-                    metric: m.paper.to_string(),
-                    column,
-                    ours,
-                    runs,
-                    paper,
-                });
+        let (values, radios) = read_results(csv)?;
+        for radio in &radios {
+            let paper_scene = published::paper_scene(scene)
+                .filter(|_| spec.same_scenes && radio.as_str() == "ideal");
+            for s in &spec.series {
+                for m in &spec.metrics {
+                    let column = m.ours.replace("{p}", &s.prefix);
+                    let got = values.get(&(s.name.clone(), radio.clone(), column.clone()));
+                    let runs = got.map_or(0, Vec::len);
+                    let ours = got
+                        .filter(|v| !v.is_empty())
+                        .map(|v| v.iter().sum::<f64>() / v.len() as f64);
+                    let paper = match (&paper_scene, &s.paper) {
+                        (Some(ps), Some((method, keys))) => {
+                            let keys: Vec<(&str, &str)> =
+                                keys.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
+                            published::lookup(&published, ps, method, &keys, m.paper)
+                        }
+                        _ => None,
+                    };
+                    rows.push(TableRow {
+                        scene: scene.clone(),
+                        method: s.name.clone(),
+                        radio: radio.clone(),
+                        counterpart: s.paper.as_ref().map(|(m, _)| m.clone()).unwrap_or_default(),
+                        metric: m.paper.to_string(),
+                        column,
+                        ours,
+                        runs,
+                        paper,
+                    });
+                }
             }
         }
     }
@@ -104,15 +120,17 @@ fn cell(v: Option<f64>) -> String {
 impl TableReport {
     /// The tidy CSV: one row per (scene, method, metric), ours and the paper's.
     pub fn csv(&self) -> String {
-        let mut s = String::from("table,scene,method,counterpart,metric,column,ours,runs,paper\n");
+        let mut s =
+            String::from("table,scene,method,radio,counterpart,metric,column,ours,runs,paper\n");
         for r in &self.rows {
             let f = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
             let _ = writeln!(
                 s,
-                "{},{},\"{}\",\"{}\",{},{},{},{},{}",
+                "{},{},\"{}\",{},\"{}\",{},{},{},{},{}",
                 self.number,
                 r.scene,
                 r.method,
+                r.radio,
                 r.counterpart,
                 r.metric,
                 r.column,
@@ -130,7 +148,7 @@ impl TableReport {
         let mut s =
             format!("# Table {}: {}\n\n## Ours (simulated scenes)\n\n", spec.number, spec.title);
         let metrics: Vec<String> = spec.metrics.iter().map(|m| m.ours.clone()).collect();
-        s.push_str("| scene | method | paper's counterpart |");
+        s.push_str("| scene | method | radio | paper's counterpart |");
         for m in &spec.metrics {
             let _ = write!(s, " {} |", m.ours.replace("{p}", ""));
             if spec.same_scenes {
@@ -138,8 +156,14 @@ impl TableReport {
             }
         }
         let per = if spec.same_scenes { 2 } else { 1 };
-        let _ = writeln!(s, "\n|---|---|---|{}", "---|".repeat(per * metrics.len()));
-        let mut keyed: BTreeMap<(usize, usize), Vec<&TableRow>> = BTreeMap::new();
+        let _ = writeln!(s, "\n|---|---|---|---|{}", "---|".repeat(per * metrics.len()));
+        let mut radios: Vec<&str> = Vec::new();
+        for r in &self.rows {
+            if !radios.contains(&r.radio.as_str()) {
+                radios.push(&r.radio);
+            }
+        }
+        let mut keyed: BTreeMap<(usize, usize, usize), Vec<&TableRow>> = BTreeMap::new();
         let scene_order: Vec<&String> = {
             let mut v: Vec<&String> = Vec::new();
             for r in &self.rows {
@@ -152,12 +176,14 @@ impl TableReport {
         for r in &self.rows {
             let si = scene_order.iter().position(|x| **x == r.scene).unwrap_or(0);
             let mi = spec.series.iter().position(|x| x.name == r.method).unwrap_or(0);
-            keyed.entry((si, mi)).or_default().push(r);
+            let ri = radios.iter().position(|x| *x == r.radio).unwrap_or(0);
+            keyed.entry((si, mi, ri)).or_default().push(r);
         }
-        for ((si, mi), rs) in &keyed {
+        for ((si, mi, ri), rs) in &keyed {
+            let radio = radios[*ri];
             let counterpart = spec.series[*mi].paper.as_ref().map_or("", |(m, _)| m.as_str());
-            let _ =
-                write!(s, "| {} | {} | {} |", scene_order[*si], spec.series[*mi].name, counterpart);
+            let name = &spec.series[*mi].name;
+            let _ = write!(s, "| {} | {name} | {radio} | {counterpart} |", scene_order[*si]);
             for r in rs {
                 let _ = write!(s, " {} |", cell(r.ours));
                 if spec.same_scenes {
@@ -251,8 +277,10 @@ mod tests {
         let csv = dir.path().join("results.csv");
         std::fs::write(
             &csv,
-            "run_index,series,odom_ate_mean_m,odom_ate_rmse_m\n0,feature odometry (LeGO-LOAM recipe),1.0,2.0\n\
-             1,feature odometry (LeGO-LOAM recipe),3.0,\n",
+            "run_index,series,channel.model,odom_ate_mean_m,odom_ate_rmse_m\n\
+             0,feature odometry (LeGO-LOAM recipe),ideal,1.0,2.0\n\
+             1,feature odometry (LeGO-LOAM recipe),ideal,3.0,\n\
+             2,feature odometry (LeGO-LOAM recipe),80211p,5.0,\n",
         )
         .expect("write");
         let spec = table(3).expect("table 3");
@@ -271,10 +299,13 @@ mod tests {
         let missing = rep.rows.iter().find(|r| r.method == "all-raw").expect("row");
         assert_eq!((missing.ours, missing.runs), (None, 0));
         let md = rep.markdown(&spec);
-        assert!(
-            md.contains("| t_junction | feature odometry (LeGO-LOAM recipe) | LeGO-LOAM | 2.000 |"),
-            "{md}"
-        );
+        let line =
+            "| t_junction | feature odometry (LeGO-LOAM recipe) | ideal | LeGO-LOAM | 2.000 |";
+        assert!(md.contains(line), "{md}");
+        // The other radio's rows: their own mean, no paper value (the paper assumes ideal).
+        let other = rep.rows.iter().find(|r| r.radio == "80211p").expect("802.11p row");
+        assert_eq!((other.ours, other.paper), (Some(5.0), None));
+        assert!(md.find("| ideal |") < md.find("| 80211p |"), "radios in the runs' order");
         assert!(md.contains("## The paper's"), "{md}");
         assert!(rep.csv().lines().count() == rep.rows.len() + 1);
     }

@@ -89,7 +89,7 @@ impl TrackingStage {
         let out = self.tracker.on_frame(&frame);
         Some(TrackEstimate {
             stamp_ns: out.stamp_ns,
-            tracks: out.tracks,
+            tracks: out.tracks.into_iter().map(Track::facing_travel).collect(),
             ego_pose: out.ego_pose,
             odometry,
             solve: out.solve,

@@ -113,6 +113,20 @@ pub struct Track {
     pub hits: u32,
 }
 
+impl Track {
+    /// The track with its heading along its travel: a negative speed becomes positive with the
+    /// heading turned by pi (the same motion, yaw rate unchanged). Box detectors leave the heading
+    /// ambiguous by pi, so a track may have been born facing backwards; for road vehicles, which
+    /// drive forwards, this is the heading the ground truth has.
+    pub fn facing_travel(mut self) -> Track {
+        if self.speed_mps < 0.0 {
+            self.speed_mps = -self.speed_mps;
+            self.yaw_rad = crate::geometry::wrap_angle(self.yaw_rad + std::f64::consts::PI);
+        }
+        self
+    }
+}
+
 /// What one LM solve did.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SolveStats {
@@ -201,5 +215,34 @@ pub(crate) fn check_positive(field: &str, value: f64, hi: f64) -> Result<(), Str
         Ok(())
     } else {
         Err(format!("{field} = {value} is out of range: expected a value in (0, {hi}]"))
+    }
+}
+
+#[cfg(test)]
+mod facing_tests {
+    use super::*;
+
+    #[test]
+    fn a_backward_track_faces_its_travel_and_a_forward_one_is_unchanged() {
+        let t = Track {
+            id: 1,
+            x_m: 1.0,
+            y_m: 2.0,
+            yaw_rad: 0.1,
+            speed_mps: -6.0,
+            yaw_rate_radps: 0.2,
+            length_m: 4.0,
+            width_m: 1.8,
+            hits: 3,
+        };
+        let f = t.facing_travel();
+        assert_eq!(f.speed_mps, 6.0);
+        assert!((f.yaw_rad - (0.1 - std::f64::consts::PI)).abs() < 1e-12, "{}", f.yaw_rad);
+        assert_eq!(f.yaw_rate_radps, 0.2);
+        // The velocity vector is the same.
+        let v = |t: &Track| (t.speed_mps * t.yaw_rad.cos(), t.speed_mps * t.yaw_rad.sin());
+        let (a, b) = (v(&t), v(&f));
+        assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12);
+        assert_eq!(f.facing_travel(), f);
     }
 }
