@@ -139,6 +139,24 @@ fn run_rejects_missing_file_and_bad_seed() -> TestResult {
     Ok(())
 }
 
+/// `--live` serves the run (here on a free port, as fast as it goes) and says where; the live
+/// flags need `--live`.
+#[test]
+fn run_serves_a_live_view() -> TestResult {
+    let tmp = tempfile::tempdir()?;
+    let scenario = write_shortened(&bundled("intersection.toml"), 0.3, tmp.path())?;
+    let scenario = scenario.display().to_string();
+    let args = ["run", &scenario, "--live", "--live-port", "0", "--live-pace", "fast", "--quiet"];
+    let o = slammot(&args)?;
+    assert!(o.status.success(), "exit {:?}, stderr: {}", o.status.code(), text(&o.stderr));
+    assert!(text(&o.stderr).contains("live view: ws://127.0.0.1:"), "{}", text(&o.stderr));
+    let o = slammot(&["run", &scenario, "--live-pace", "fast", "--quiet"])?;
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    let o = slammot(&["run", &scenario, "--live", "--live-pace", "slow", "--quiet"])?;
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    Ok(())
+}
+
 #[test]
 fn run_records_into_an_output_folder_that_does_not_exist_yet() -> TestResult {
     let tmp = tempfile::tempdir()?;

@@ -1,10 +1,11 @@
 //! End-to-end runs of the bundled scenarios through the library (`slammot::run::run`), each
 //! shortened to a second or two of simulated time by overrides: the output files and their
 //! contents, byte-identical outputs for one seed, the MCAP recording read back with the `mcap`
-//! crate's own reader and matched against `lidar.csv`, and `config.toml` re-validating.
+//! crate's own reader (protobuf messages decoded with the Foxglove SDK's types), matched against
+//! `lidar.csv` and byte-identical when recorded twice, and `config.toml` re-validating.
 
-use base64::Engine;
-use serde_json::Value;
+use foxglove::schemas::{FrameTransform, PointCloud};
+use foxglove::Decode;
 use slammot::run::{run, RunOptions, RunOutcome};
 use slammot::scenario::{parse_scenario, resolved_toml, Scenario};
 use std::collections::BTreeMap;
@@ -196,15 +197,14 @@ struct CloudMsg {
     points: usize,
 }
 
-/// Checks a point cloud's layout and returns its number of points.
-fn cloud_points(json: &Value, topic: &str) -> Result<usize, Box<dyn std::error::Error>> {
-    assert_eq!(json["point_stride"], 16, "{topic}");
-    let fields = json["fields"].as_array().ok_or("fields is not an array")?;
-    assert_eq!(fields.len(), 4, "{topic}: fields {fields:?}");
-    let data = base64::engine::general_purpose::STANDARD
-        .decode(json["data"].as_str().ok_or("data is not a string")?)?;
-    assert_eq!(data.len() % 16, 0, "{topic}: {} data bytes", data.len());
-    Ok(data.len() / 16)
+/// Checks a point cloud's layout (x, y, z, intensity, time as f32) and returns its number of
+/// points.
+fn cloud_points(pc: &PointCloud, topic: &str) -> usize {
+    assert_eq!(pc.point_stride, 20, "{topic}");
+    let names: Vec<&str> = pc.fields.iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(names, ["x", "y", "z", "intensity", "time"], "{topic}");
+    assert_eq!(pc.data.len() % 20, 0, "{topic}: {} data bytes", pc.data.len());
+    pc.data.len() / 20
 }
 
 #[test]
@@ -220,19 +220,20 @@ fn recording_of_a_run_reads_back_and_matches_lidar_csv() -> TestResult {
     let mut schemas: BTreeMap<String, String> = BTreeMap::new();
     let mut clouds: BTreeMap<String, Vec<CloudMsg>> = BTreeMap::new();
     let mut tf_edges: std::collections::BTreeSet<(String, String)> = Default::default();
+    let mut counts: BTreeMap<String, u64> = BTreeMap::new();
     for msg in mcap::MessageStream::new(&bytes)? {
         let msg = msg?;
         let topic = msg.channel.topic.clone();
         let schema = msg.channel.schema.as_ref().ok_or("channel without schema")?;
         schemas.insert(topic.clone(), schema.name.clone());
+        assert_eq!(msg.channel.message_encoding, "protobuf", "{topic}");
+        *counts.entry(topic.clone()).or_default() += 1;
         if topic == "/tf" {
-            let json: Value = serde_json::from_slice(&msg.data)?;
-            let edge = |k: &str| json[k].as_str().unwrap_or_default().to_string();
-            tf_edges.insert((edge("parent_frame_id"), edge("child_frame_id")));
+            let tf = FrameTransform::decode(&msg.data[..])?;
+            tf_edges.insert((tf.parent_frame_id, tf.child_frame_id));
         }
         if topic.ends_with("/lidar") {
-            let json: Value = serde_json::from_slice(&msg.data)?;
-            let points = cloud_points(&json, &topic)?;
+            let points = cloud_points(&PointCloud::decode(&msg.data[..])?, &topic);
             clouds.entry(topic).or_default().push(CloudMsg { t_ns: msg.log_time, points });
         }
     }
@@ -242,6 +243,8 @@ fn recording_of_a_run_reads_back_and_matches_lidar_csv() -> TestResult {
         ("/tf".into(), "foxglove.FrameTransform"),
         ("/vehicles".into(), "foxglove.SceneUpdate"),
         ("/static".into(), "foxglove.SceneUpdate"),
+        ("/links".into(), "foxglove.SceneUpdate"),
+        ("/channel/events".into(), "foxglove.Log"),
     ];
     want.extend(names.iter().map(|n| (format!("/cav/{n}/lidar"), "foxglove.PointCloud")));
     for (topic, schema) in &want {
@@ -270,6 +273,11 @@ fn recording_of_a_run_reads_back_and_matches_lidar_csv() -> TestResult {
         assert!(dt_s <= 1e-6, "seed {seed}: {topic} message {k} at {} ns vs {t_s} s", msg.t_ns);
         assert_eq!(msg.points, field::<usize>(r, "points")?, "seed {seed}: {topic} at {t_s} s");
     }
+    assert_eq!(counts["/static"], 1, "the static scene once");
+    // The same run recorded again gives the same bytes (no wall-clock time in the file).
+    let again = dir.path().join("again.mcap");
+    run_into(&scn, seed, &dir.path().join("out2"), Some(again.clone()))?;
+    assert!(std::fs::read(&again)? == bytes, "seed {seed}: two recordings of one run differ");
     Ok(())
 }
 

@@ -49,9 +49,19 @@ pub struct RunArgs {
     /// Output folder.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Write an MCAP recording (Foxglove schemas).
+    /// Write an MCAP recording (Foxglove SDK: protobuf schemas, zstd chunks).
     #[arg(long)]
     pub record: Option<PathBuf>,
+    /// Serve the recording's topics live over the Foxglove WebSocket protocol on localhost.
+    #[arg(long)]
+    pub live: bool,
+    /// Port of the live view (0: any free port).
+    #[arg(long, default_value_t = slammot::record::live::DEFAULT_PORT, requires = "live")]
+    pub live_port: u16,
+    /// Pace of the live view: `realtime` (simulated time no faster than the wall clock) or
+    /// `fast` (as fast as the simulation goes).
+    #[arg(long, default_value = "realtime", requires = "live")]
+    pub live_pace: slammot::record::LivePace,
     /// Run twice and compare the event logs; name the first event that differs.
     #[arg(long)]
     pub check_determinism: bool,

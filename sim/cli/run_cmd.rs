@@ -3,6 +3,7 @@
 use super::args::RunArgs;
 use super::CliError;
 use slammot::kernel::EventLog;
+use slammot::record::LiveOptions;
 use slammot::run::{run as run_scenario, RunOptions};
 use slammot::scenario::load_scenario;
 use std::path::PathBuf;
@@ -13,6 +14,11 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         seed: a.seed,
         out_dir: a.out.clone(),
         record: a.record.clone(),
+        live: a.live.then(|| LiveOptions {
+            port: a.live_port,
+            pace: a.live_pace,
+            ..LiveOptions::default()
+        }),
         keep_event_records: a.check_determinism,
         progress: (!a.quiet).then(|| super::progress::run_callback("ms simulated")),
     };
@@ -22,7 +28,7 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         scn.scenario.name, first.seed, first.events, first.event_digest
     );
     if a.check_determinism {
-        let again = RunOptions { out_dir: None, record: None, ..opts };
+        let again = RunOptions { out_dir: None, record: None, live: None, ..opts };
         let second = run_scenario(&scn, &again).map_err(|e| CliError::failed(e.to_string()))?;
         if second.event_digest == first.event_digest {
             println!(

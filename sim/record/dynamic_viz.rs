@@ -1,12 +1,11 @@
 //! Moving things as `foxglove.SceneEntity`s in frame `world`: vehicle boxes, communication links
 //! between CAVs and detection outlines. Each update replaces the previous one of its topic.
 
-use super::foxglove::{
-    Color, CubePrimitive, KeyValuePair, Point3, Pose, SceneEntity, TextPrimitive, Vector3,
-    LINE_LIST, LINE_LOOP,
-};
+use super::messages::{color, entity, line, point, xyz_yaw};
 use super::params::RecordParams;
-use super::static_viz::{line, WORLD_FRAME};
+use super::static_viz::WORLD_FRAME;
+use foxglove::schemas::line_primitive::Type as LineType;
+use foxglove::schemas::{Color, CubePrimitive, KeyValuePair, SceneEntity, TextPrimitive, Vector3};
 use slammot_algos::{Box3, OrientedBox};
 use std::collections::BTreeMap;
 
@@ -36,9 +35,9 @@ pub fn vehicle_entities(t_ns: u64, boxes: &[(String, Box3, [f32; 4])]) -> Vec<Sc
             let n = seen.entry(label.as_str()).or_insert(0);
             *n += 1;
             let id = if *n == 1 { label.clone() } else { format!("{label}#{n}") };
-            let mut e = SceneEntity::new(t_ns, WORLD_FRAME, id);
+            let mut e = entity(t_ns, WORLD_FRAME, id);
             e.metadata.push(KeyValuePair { key: "label".into(), value: label.clone() });
-            e.cubes.push(cube(b, (*rgba).into()));
+            e.cubes.push(cube(b, color(*rgba)));
             e
         })
         .collect()
@@ -48,9 +47,9 @@ pub fn vehicle_entities(t_ns: u64, boxes: &[(String, Box3, [f32; 4])]) -> Vec<Sc
 fn cube(b: &Box3, color: Color) -> CubePrimitive {
     let z = b.z_min_m + 0.5 * b.height_m;
     CubePrimitive {
-        pose: Pose::xyz_yaw(b.bev.x_m, b.bev.y_m, z, b.bev.yaw_rad),
-        size: Vector3 { x: b.bev.length_m, y: b.bev.width_m, z: b.height_m },
-        color,
+        pose: Some(xyz_yaw(b.bev.x_m, b.bev.y_m, z, b.bev.yaw_rad)),
+        size: Some(Vector3 { x: b.bev.length_m, y: b.bev.width_m, z: b.height_m }),
+        color: Some(color),
     }
 }
 
@@ -61,17 +60,20 @@ pub fn link_entities(t_ns: u64, links: &[LinkViz], params: &RecordParams) -> Vec
         .enumerate()
         .map(|(i, l)| {
             let id = format!("link/{i}/{}->{}", l.from_name, l.to_name);
-            let mut e = SceneEntity::new(t_ns, WORLD_FRAME, id);
-            let rgba =
-                if l.delivered { params.link_delivered_rgba } else { params.link_dropped_rgba };
+            let mut e = entity(t_ns, WORLD_FRAME, id);
+            let rgba = color(if l.delivered {
+                params.link_delivered_rgba
+            } else {
+                params.link_dropped_rgba
+            });
             let points = vec![point(l.from_m), point(l.to_m)];
-            e.lines.push(line(LINE_LIST, points, params.link_thickness_m, rgba.into()));
+            e.lines.push(line(LineType::LineList, points, params.link_thickness_m, rgba));
             let m = [
                 0.5 * (l.from_m[0] + l.to_m[0]),
                 0.5 * (l.from_m[1] + l.to_m[1]),
                 0.5 * (l.from_m[2] + l.to_m[2]),
             ];
-            e.texts.push(text(m, &l.label, rgba.into(), params));
+            e.texts.push(text(m, &l.label, rgba, params));
             let status = if l.delivered { "delivered" } else { "dropped" };
             e.metadata.push(KeyValuePair { key: "status".into(), value: status.into() });
             e
@@ -90,29 +92,25 @@ pub fn detection_entities(
         .iter()
         .enumerate()
         .map(|(i, (b, score))| {
-            let mut e = SceneEntity::new(t_ns, WORLD_FRAME, format!("det/{i}"));
+            let mut e = entity(t_ns, WORLD_FRAME, format!("det/{i}"));
             let outline = b.corners().iter().map(|c| point([c[0], c[1], z])).collect();
-            let color: Color = params.detection_rgba.into();
-            e.lines.push(line(LINE_LOOP, outline, params.link_thickness_m, color));
+            let rgba = color(params.detection_rgba);
+            e.lines.push(line(LineType::LineLoop, outline, params.link_thickness_m, rgba));
             let label = format!("{score:.2}");
-            e.texts.push(text([b.x_m, b.y_m, z], &label, color, params));
+            e.texts.push(text([b.x_m, b.y_m, z], &label, rgba, params));
             e.metadata.push(KeyValuePair { key: "score".into(), value: format!("{score:.4}") });
             e
         })
         .collect()
 }
 
-fn point(p: [f64; 3]) -> Point3 {
-    Point3 { x: p[0], y: p[1], z: p[2] }
-}
-
 fn text(at: [f64; 3], text: &str, color: Color, params: &RecordParams) -> TextPrimitive {
     TextPrimitive {
-        pose: Pose::xyz_yaw(at[0], at[1], at[2], 0.0),
+        pose: Some(xyz_yaw(at[0], at[1], at[2], 0.0)),
         billboard: true,
         font_size: params.font_size_px,
         scale_invariant: true,
-        color,
+        color: Some(color),
         text: text.to_string(),
     }
 }
@@ -133,7 +131,9 @@ mod tests {
         let ids: Vec<String> = vehicle_entities(0, &boxes).into_iter().map(|e| e.id).collect();
         assert_eq!(ids, ["car", "car#2", "cav/a"]);
         let c = &vehicle_entities(0, &boxes)[0].cubes[0];
-        assert_eq!((c.pose.position.z, c.size.x, c.size.y, c.size.z), (0.75, 4.0, 2.0, 1.5));
+        let (pose, size) = (c.pose.unwrap_or_default(), c.size.unwrap_or_default());
+        let z = pose.position.unwrap_or_default().z;
+        assert_eq!((z, size.x, size.y, size.z), (0.75, 4.0, 2.0, 1.5));
     }
 
     #[test]
@@ -148,9 +148,10 @@ mod tests {
             label: "1.2 kB".into(),
         };
         let es = link_entities(0, &[mk(true), mk(false)], &p);
-        assert_eq!(es[0].lines[0].color, p.link_delivered_rgba.into());
-        assert_eq!(es[1].lines[0].color, p.link_dropped_rgba.into());
-        assert_eq!(es[1].texts[0].pose.position.x, 5.0);
+        assert_eq!(es[0].lines[0].color, Some(color(p.link_delivered_rgba)));
+        assert_eq!(es[1].lines[0].color, Some(color(p.link_dropped_rgba)));
+        let middle = es[1].texts[0].pose.and_then(|p| p.position).unwrap_or_default();
+        assert_eq!(middle.x, 5.0);
         assert_ne!(es[0].id, es[1].id);
     }
 }

@@ -2,7 +2,7 @@
 //! `foxglove.TriangleListPrimitive`: walls from every footprint edge, a roof from an ear-clipping
 //! triangulation of the footprint (which may be non-convex). No floor: it lies on the ground.
 
-use super::foxglove::Point3;
+use foxglove::schemas::Point3;
 use slammot_algos::geometry::polygon_area;
 
 /// Triangles (as vertex triples, three points per triangle) of a prism over `footprint`

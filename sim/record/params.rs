@@ -8,6 +8,13 @@ use serde::{Deserialize, Serialize};
 pub struct RecordParams {
     /// Target uncompressed size of an MCAP chunk [bytes]; chunks are indexed for seeking.
     pub chunk_size_bytes: u64,
+    /// Grid the recorded point positions are rounded to [m] (0: exact `f32`). The default,
+    /// 2^-7 m (7.8 mm, at most 3.9 mm off), adds 0.6 % to the spread of the default 2 cm range
+    /// noise and makes the compressed clouds about 2.4 times smaller (noisy exact `f32`
+    /// positions hardly compress).
+    pub point_grid_m: f64,
+    /// Step the recorded intensities are rounded to (0: exact).
+    pub intensity_step: f64,
     /// Width of lane polylines [m].
     pub lane_thickness_m: f64,
     /// Width of communication link lines [m].
@@ -31,6 +38,8 @@ impl Default for RecordParams {
     fn default() -> Self {
         RecordParams {
             chunk_size_bytes: 1024 * 1024,
+            point_grid_m: 1.0 / 128.0,
+            intensity_step: 1.0 / 256.0,
             lane_thickness_m: 0.15,
             link_thickness_m: 0.2,
             overlay_z_m: 0.05,

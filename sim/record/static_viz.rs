@@ -2,13 +2,15 @@
 //! (shown until replaced): prisms as triangle meshes with a roof outline, cylinders and spheres as
 //! their primitives, lanes as line strips just above the ground.
 
-use super::foxglove::{
-    Color, CylinderPrimitive, KeyValuePair, LinePrimitive, Point3, Pose, SceneEntity,
-    SpherePrimitive, TriangleListPrimitive, Vector3, LINE_LOOP, LINE_STRIP,
-};
 use super::mesh::prism_triangles;
+use super::messages::{color, entity, identity_pose, line, xyz_yaw};
 use super::params::RecordParams;
 use crate::world::scene::{Shape, StaticKind, StaticObject, StaticScene};
+use foxglove::schemas::line_primitive::Type as LineType;
+use foxglove::schemas::{
+    Color, CylinderPrimitive, KeyValuePair, Point3, SceneEntity, SpherePrimitive,
+    TriangleListPrimitive, Vector3,
+};
 
 /// The frame every scene entity is drawn in.
 pub const WORLD_FRAME: &str = "world";
@@ -23,9 +25,10 @@ pub fn static_entities(
     let objects = scene.objects.iter().map(|o| object_entity(t_ns, o, params));
     let lane_z_m = scene.ground_z_m + params.overlay_z_m;
     let lanes = lanes.iter().enumerate().map(|(i, lane)| {
-        let mut e = SceneEntity::new(t_ns, WORLD_FRAME, format!("lane/{i}"));
+        let mut e = entity(t_ns, WORLD_FRAME, format!("lane/{i}"));
         let points = lane.iter().map(|p| Point3 { x: p[0], y: p[1], z: lane_z_m }).collect();
-        e.lines.push(line(LINE_STRIP, points, params.lane_thickness_m, params.lane_rgba.into()));
+        let rgba = color(params.lane_rgba);
+        e.lines.push(line(LineType::LineStrip, points, params.lane_thickness_m, rgba));
         e
     });
     objects.chain(lanes).collect()
@@ -43,7 +46,7 @@ pub fn kind_name(kind: StaticKind) -> &'static str {
 
 fn object_entity(t_ns: u64, obj: &StaticObject, params: &RecordParams) -> SceneEntity {
     let kind = kind_name(obj.kind);
-    let mut e = SceneEntity::new(t_ns, WORLD_FRAME, format!("{kind}/{}", obj.id));
+    let mut e = entity(t_ns, WORLD_FRAME, format!("{kind}/{}", obj.id));
     e.metadata.push(KeyValuePair { key: "kind".into(), value: kind.into() });
     e.metadata.push(KeyValuePair {
         key: "reflectivity".into(),
@@ -54,33 +57,33 @@ fn object_entity(t_ns: u64, obj: &StaticObject, params: &RecordParams) -> SceneE
         Shape::Prism { footprint, z_min_m, z_max_m } => {
             let points = prism_triangles(footprint, *z_min_m, *z_max_m);
             e.triangles.push(TriangleListPrimitive {
-                pose: Pose::IDENTITY,
+                pose: Some(identity_pose()),
                 points,
-                color,
+                color: Some(color),
                 colors: Vec::new(),
                 indices: Vec::new(),
             });
             let roof = footprint.iter().map(|p| Point3 { x: p[0], y: p[1], z: *z_max_m }).collect();
             let edge = Color { r: 0.2, g: 0.2, b: 0.2, a: 1.0 };
-            e.lines.push(line(LINE_LOOP, roof, 0.1, edge));
+            e.lines.push(line(LineType::LineLoop, roof, 0.1, edge));
         }
         Shape::Cylinder { center, radius_m, z_min_m, z_max_m } => {
             let z = 0.5 * (z_min_m + z_max_m);
             let d = 2.0 * radius_m;
             e.cylinders.push(CylinderPrimitive {
-                pose: Pose::xyz_yaw(center[0], center[1], z, 0.0),
-                size: Vector3 { x: d, y: d, z: z_max_m - z_min_m },
+                pose: Some(xyz_yaw(center[0], center[1], z, 0.0)),
+                size: Some(Vector3 { x: d, y: d, z: z_max_m - z_min_m }),
                 bottom_scale: 1.0,
                 top_scale: 1.0,
-                color,
+                color: Some(color),
             });
         }
         Shape::Sphere { center, radius_m } => {
             let d = 2.0 * radius_m;
             e.spheres.push(SpherePrimitive {
-                pose: Pose::xyz_yaw(center[0], center[1], center[2], 0.0),
-                size: Vector3 { x: d, y: d, z: d },
-                color,
+                pose: Some(xyz_yaw(center[0], center[1], center[2], 0.0)),
+                size: Some(Vector3 { x: d, y: d, z: d }),
+                color: Some(color),
             });
         }
     }
@@ -96,19 +99,5 @@ fn shape_color(obj: &StaticObject, params: &RecordParams) -> Color {
         (StaticKind::Pole, _) => params.pole_rgba,
         (StaticKind::ParkedCar, _) => params.parked_car_rgba,
     };
-    rgba.into()
-}
-
-/// A world-frame line primitive with one colour, `thickness_m` wide.
-pub fn line(line_type: u8, points: Vec<Point3>, thickness_m: f64, color: Color) -> LinePrimitive {
-    LinePrimitive {
-        line_type,
-        pose: Pose::IDENTITY,
-        thickness: thickness_m,
-        scale_invariant: false,
-        points,
-        color,
-        colors: Vec::new(),
-        indices: Vec::new(),
-    }
+    color(rgba)
 }

@@ -1,56 +1,12 @@
-//! Unit tests of the recorder: messages match the embedded schemas field for field, names are
-//! checked, channels keep one schema, sequence numbers count per channel.
+//! Unit tests of the recorder: messages decode back through the SDK's protobuf types, names are
+//! checked, channels keep one schema, sequence numbers count per channel, a recorder without a
+//! file keeps nothing.
 
 use super::*;
 use crate::world::scene::{Shape, StaticKind, StaticObject, StaticScene};
-use serde_json::Value;
+use foxglove::Decode;
 use slammot_algos::{Box3, LidarPoint, OrientedBox, Pose2, Pose3};
 use std::io::Cursor;
-
-/// Paths where `msg` and `schema` disagree: a message key the schema lacks, a schema property
-/// the message lacks, a JSON type the schema does not allow, or an enum value not in `oneOf`.
-fn mismatches(msg: &Value, schema: &Value, path: &str, out: &mut Vec<String>) {
-    if let Some(one_of) = schema.get("oneOf").and_then(Value::as_array) {
-        if !one_of.iter().any(|o| o.get("const") == Some(msg)) {
-            out.push(format!("{path}: {msg} not an allowed enum value"));
-        }
-        return;
-    }
-    let ty = schema.get("type").and_then(Value::as_str).unwrap_or("");
-    match (ty, msg) {
-        ("object", Value::Object(fields)) => {
-            let props = schema.get("properties").and_then(Value::as_object);
-            let Some(props) = props else { return out.push(format!("{path}: no properties")) };
-            for (k, v) in fields {
-                match props.get(k) {
-                    Some(s) => mismatches(v, s, &format!("{path}.{k}"), out),
-                    None => out.push(format!("{path}.{k}: not in schema")),
-                }
-            }
-            for k in props.keys().filter(|k| !fields.contains_key(*k)) {
-                out.push(format!("{path}.{k}: missing in message"));
-            }
-        }
-        ("array", Value::Array(items)) => {
-            for (i, v) in items.iter().enumerate() {
-                mismatches(v, &schema["items"], &format!("{path}[{i}]"), out);
-            }
-        }
-        ("string", Value::String(_))
-        | ("boolean", Value::Bool(_))
-        | ("number", Value::Number(_)) => {}
-        ("integer", Value::Number(n)) if n.is_u64() || n.is_i64() => {}
-        _ => out.push(format!("{path}: {msg} is not of type {ty:?}")),
-    }
-}
-
-fn check_against(msg: &impl serde::Serialize, def: schemas::SchemaDef) {
-    let msg = serde_json::to_value(msg).unwrap_or(Value::Null);
-    let schema: Value = serde_json::from_str(&(def.text)()).unwrap_or(Value::Null);
-    let mut out = Vec::new();
-    mismatches(&msg, &schema, def.name, &mut out);
-    assert!(out.is_empty(), "{} mismatches:\n{}", def.name, out.join("\n"));
-}
 
 fn scene() -> StaticScene {
     let footprint = vec![[0.0, 0.0], [10.0, 0.0], [10.0, 4.0], [4.0, 4.0], [4.0, 8.0], [0.0, 8.0]];
@@ -70,49 +26,35 @@ fn scene() -> StaticScene {
     }
 }
 
-#[test]
-fn every_message_matches_its_schema() {
-    let p = RecordParams::default();
-    let pt = LidarPoint { x_m: 1.0, y_m: 2.0, z_m: 3.0, intensity: 0.4, time_offset_s: 0.0 };
-    let cloud = slammot_algos::PointCloud { stamp_ns: 5, points: vec![pt; 3] };
-    check_against(&convert::point_cloud(5, "cav/a/lidar", &cloud), schemas::POINT_CLOUD);
-    let pose = Pose3::new(Pose2::new(1.0, 2.0, 0.3), 0.5);
-    let tf = convert::frame_transform(5, "world", "cav/a/base", pose);
-    check_against(&tf, schemas::FRAME_TRANSFORM);
-    let lanes = vec![vec![[0.0, -5.0], [50.0, -5.0]]];
-    let statics = static_viz::static_entities(0, &scene(), &lanes, &p);
-    check_against(
-        &foxglove::SceneUpdate { deletions: vec![], entities: statics },
-        schemas::SCENE_UPDATE,
-    );
-    let b = Box3 { bev: OrientedBox::new(1.0, 2.0, 0.3, 4.0, 2.0), z_min_m: 0.0, height_m: 1.5 };
-    let vehicles = dynamic_viz::vehicle_entities(5, &[("cav/a".into(), b, [1.0; 4])]);
-    check_against(&foxglove::SceneUpdate::replace_all(5, vehicles), schemas::SCENE_UPDATE);
-    let link = LinkViz {
-        from_name: "a".into(),
-        to_name: "b".into(),
-        from_m: [0.0; 3],
-        to_m: [1.0; 3],
-        delivered: false,
-        label: "x".into(),
-    };
-    let links = dynamic_viz::link_entities(5, &[link], &p);
-    check_against(&foxglove::SceneUpdate::replace_all(5, links), schemas::SCENE_UPDATE);
-    let dets = dynamic_viz::detection_entities(5, &[(b.bev, 0.9)], &p);
-    check_against(&foxglove::SceneUpdate::replace_all(5, dets), schemas::SCENE_UPDATE);
+/// Encodes `msg` with the SDK and decodes it back.
+fn round_trip<M: Encode + Decode>(msg: &M) -> Option<M> {
+    let mut buf = Vec::new();
+    msg.encode(&mut buf).ok()?;
+    M::decode(buf.as_slice()).ok()
 }
 
-/// The checker itself flags a misspelt field and a wrong enum value.
+/// Every kind of message survives protobuf encoding unchanged.
 #[test]
-fn schema_checker_catches_mismatches() {
-    let schema: Value = serde_json::from_str(&schemas::point_cloud()).unwrap_or(Value::Null);
-    let mut msg = serde_json::to_value(convert::point_cloud(0, "f", &Default::default()))
-        .unwrap_or(Value::Null);
-    msg["frame"] = Value::from("f");
-    msg["fields"] = serde_json::json!([{ "name": "x", "offset": 0, "type": 9 }]);
-    let mut out = Vec::new();
-    mismatches(&msg, &schema, "pc", &mut out);
-    assert_eq!(out.len(), 2, "{out:?}");
+fn messages_round_trip_through_protobuf() {
+    let p = RecordParams::default();
+    let pt = LidarPoint { x_m: 1.0, y_m: 2.0, z_m: 3.0, intensity: 0.4, time_offset_s: 0.05 };
+    let cloud = slammot_algos::PointCloud { stamp_ns: 5, points: vec![pt; 3] };
+    let pc = convert::point_cloud(5, "cav/a/lidar", &cloud, &p);
+    assert_eq!(round_trip(&pc).as_ref(), Some(&pc));
+    assert_eq!(pc.data.len(), 3 * convert::POINT_STRIDE_BYTES as usize);
+    let tf = convert::frame_transform(5, "world", "cav/a/base", Pose3::default());
+    assert_eq!(round_trip(&tf).as_ref(), Some(&tf));
+    let lanes = vec![vec![[0.0, -5.0], [50.0, -5.0]]];
+    let statics = static_viz::static_entities(0, &scene(), &lanes, &p);
+    let update = SceneUpdate { deletions: vec![], entities: statics };
+    assert_eq!(round_trip(&update).as_ref(), Some(&update));
+    let b = Box3 { bev: OrientedBox::new(1.0, 2.0, 0.3, 4.0, 2.0), z_min_m: 0.0, height_m: 1.5 };
+    let vehicles = dynamic_viz::vehicle_entities(5, &[("cav/a".into(), b, [1.0; 4])]);
+    let update = messages::replace_all(5, vehicles);
+    assert_eq!(round_trip(&update).as_ref(), Some(&update));
+    let dets = dynamic_viz::detection_entities(5, &[(b.bev, 0.9)], &p);
+    let update = messages::replace_all(5, dets);
+    assert_eq!(round_trip(&update).as_ref(), Some(&update));
 }
 
 #[test]
@@ -131,7 +73,7 @@ fn bad_names_and_topics_are_rejected() -> Result<(), RecordError> {
     Ok(())
 }
 
-/// Sequence numbers count from 0 per channel; log and publish times are `t_ns`.
+/// Sequence numbers count from 1 per channel; log and publish times are `t_ns`.
 #[test]
 fn sequences_count_per_channel() -> Result<(), Box<dyn std::error::Error>> {
     let mut rec = Recorder::new(Cursor::new(Vec::new()))?;
@@ -139,8 +81,9 @@ fn sequences_count_per_channel() -> Result<(), Box<dyn std::error::Error>> {
         rec.transform(10 * i, "world", "cav/a/base", Pose3::default())?;
         rec.vehicles(10 * i + 1, &[])?;
     }
+    rec.channel_event(40, false, "channel", "drop msg1 0->1 Collision")?;
     let (summary, out) = rec.finish_into_inner()?;
-    assert_eq!(summary.message_count, 6);
+    assert_eq!(summary.message_count, 7);
     let bytes = out.into_inner();
     let mut seen: BTreeMap<String, Vec<(u32, u64, u64)>> = BTreeMap::new();
     for m in mcap::MessageStream::new(&bytes)? {
@@ -150,8 +93,31 @@ fn sequences_count_per_channel() -> Result<(), Box<dyn std::error::Error>> {
             m.log_time,
             m.publish_time,
         ));
+        if m.channel.topic == LOG_TOPIC {
+            let log = Log::decode(&m.data[..])?;
+            assert_eq!(log.level, foxglove::schemas::log::Level::Warning as i32);
+            assert_eq!(
+                (log.name.as_str(), log.message.as_str()),
+                ("channel", "drop msg1 0->1 Collision")
+            );
+        }
     }
-    assert_eq!(seen[TF_TOPIC], [(0, 0, 0), (1, 10, 10), (2, 20, 20)]);
-    assert_eq!(seen[VEHICLES_TOPIC], [(0, 1, 1), (1, 11, 11), (2, 21, 21)]);
+    assert_eq!(seen[TF_TOPIC], [(1, 0, 0), (2, 10, 10), (3, 20, 20)]);
+    assert_eq!(seen[VEHICLES_TOPIC], [(1, 1, 1), (2, 11, 11), (3, 21, 21)]);
+    assert_eq!(seen[LOG_TOPIC], [(1, 40, 40)]);
+    Ok(())
+}
+
+/// Without a file nothing is written, the counts are still kept, and asking for the output
+/// says there is none.
+#[test]
+fn recorder_without_file() -> Result<(), RecordError> {
+    let mut rec: Recorder<Cursor<Vec<u8>>> = Recorder::without_file(RecordParams::default());
+    rec.vehicles(0, &[])?;
+    let err = rec.finish_into_inner();
+    assert!(matches!(err, Err(RecordError::NoFile)), "{err:?}");
+    let mut rec: Recorder<Cursor<Vec<u8>>> = Recorder::without_file(RecordParams::default());
+    rec.vehicles(0, &[])?;
+    assert_eq!(rec.finish()?.message_count, 1);
     Ok(())
 }

@@ -6,7 +6,7 @@ use super::evaluation::Evaluation;
 use super::events::Event;
 use super::outcomes::Outcomes;
 use super::radio::RadioGeometry;
-use super::sinks::{BevSnapshot, KittiScans, RecordingSink, Sink};
+use super::sinks::{BevSnapshot, KittiScans, MessageEvent, RecordingSink, Sink};
 use super::tallies::{OdometryLog, SensorLog, Tallies};
 use crate::config::SectionError;
 use crate::kernel::{
@@ -35,6 +35,8 @@ pub struct RunOptions {
     pub out_dir: Option<PathBuf>,
     /// MCAP recording to write.
     pub record: Option<PathBuf>,
+    /// Serve the recorder's topics live over the Foxglove WebSocket protocol.
+    pub live: Option<crate::record::LiveOptions>,
     /// Keep every event record (for naming the first difference between two runs).
     pub keep_event_records: bool,
     /// Told of the simulated time done (nothing is drawn by the library itself).
@@ -47,6 +49,7 @@ impl std::fmt::Debug for RunOptions {
             .field("seed", &self.seed)
             .field("out_dir", &self.out_dir)
             .field("record", &self.record)
+            .field("live", &self.live)
             .field("keep_event_records", &self.keep_event_records)
             .field("progress", &self.progress.is_some())
             .finish()
@@ -236,8 +239,9 @@ impl<'a> Sim<'a> {
         let egos: Vec<u32> = stacks.iter().filter(|s| s.is_ego()).map(|s| s.id).collect();
         let frame_ns = SimDuration::from_secs_f64(1.0 / scn.sensors.lidar.frame_rate_hz).0;
         let mut sinks: Vec<Box<dyn Sink>> = Vec::new();
-        if let Some(p) = &opts.record {
-            sinks.push(Box::new(RecordingSink::create(p, world)?));
+        if opts.record.is_some() || opts.live.is_some() {
+            let sink = RecordingSink::new(opts.record.as_deref(), opts.live.as_ref(), world)?;
+            sinks.push(Box::new(sink));
         }
         if let Some(dir) = opts.out_dir.as_ref().filter(|_| scn.output.kitti_scans) {
             sinks.push(Box::new(KittiScans::new(dir.join("kitti"))));
@@ -310,24 +314,23 @@ impl<'a> Sim<'a> {
     fn on_channel_event(&mut self, e: ChannelEvent, queue: &mut EventQueue<Event>) {
         match e {
             ChannelEvent::Delivered { msg, src, receiver, t_ns, latency_ns, payload, tag } => {
-                let what = match crate::protocol::decode(&payload) {
+                let (ok, what) = match crate::protocol::decode(&payload) {
                     Ok(env) => {
                         self.outcomes.delivered(msg.0, tag, latency_ns, payload.len());
                         let mut ctx = Context::new(SimTime(t_ns), queue);
                         let verdict = self.deliver(&mut ctx, receiver as usize, &env);
-                        format!("ok {} {verdict}", env.kind.name())
+                        (true, format!("ok {} {verdict}", env.kind.name()))
                     }
                     Err(err) => {
                         self.tallies.rejected(err.reason());
                         self.outcomes.lost(msg.0, tag, 1);
-                        format!("rejected {}", err.reason())
+                        (false, format!("rejected {}", err.reason()))
                     }
                 };
-                self.log.record(
-                    SimTime(t_ns),
-                    u64::MAX,
-                    format!("rx msg{} {src}->{receiver} {what}", msg.0),
-                );
+                let line = format!("rx msg{} {src}->{receiver} {what}", msg.0);
+                let label = format!("{} B, {:.1} ms", payload.len(), latency_ns as f64 * 1e-6);
+                self.tell_sinks_message(t_ns, ok, src, Some(receiver), &label, &line);
+                self.log.record(SimTime(t_ns), u64::MAX, line);
             }
             ChannelEvent::Dropped { msg, src, receiver, t_ns, reason, tag } => {
                 let absent = |r: u32| {
@@ -346,11 +349,42 @@ impl<'a> Sim<'a> {
                     self.outcomes.lost(msg.0, tag, lost);
                 }
                 let to = receiver.map_or("*".to_string(), |r| r.to_string());
-                self.log.record(
-                    SimTime(t_ns),
-                    u64::MAX,
-                    format!("drop msg{} {src}->{to} {reason:?}", msg.0),
-                );
+                let line = format!("drop msg{} {src}->{to} {reason:?}", msg.0);
+                let label = format!("{reason:?}");
+                self.tell_sinks_message(t_ns, false, src, receiver, &label, &line);
+                self.log.record(SimTime(t_ns), u64::MAX, line);
+            }
+        }
+    }
+
+    /// Hands a message event to the sinks (names and antenna positions of its nodes); the first
+    /// sink error stops the run.
+    fn tell_sinks_message(
+        &mut self,
+        t_ns: u64,
+        delivered: bool,
+        src: u32,
+        receiver: Option<u32>,
+        label: &str,
+        line: &str,
+    ) {
+        if self.sinks.is_empty() {
+            return;
+        }
+        let t = SimTime(t_ns);
+        let node = |n: u32| {
+            let cav = self.cavs.get(n as usize)?;
+            let at = self.world.state(cav.vehicle, t).map(|s| {
+                [s.pose.x_m, s.pose.y_m, self.index.ground_z_m() + super::radio::ANTENNA_HEIGHT_M]
+            });
+            Some((cav.name.as_str(), at))
+        };
+        let Some(from) = node(src) else { return };
+        let event = MessageEvent { t, delivered, from, to: receiver.and_then(node), label, line };
+        for sink in &mut self.sinks {
+            if let Err(e) = sink.message(&event) {
+                self.failure.get_or_insert(e);
+                return;
             }
         }
     }

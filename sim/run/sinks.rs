@@ -1,17 +1,19 @@
-//! Output sinks: what the run reports as it goes (sweeps, vehicles, detections), received by
-//! the MCAP recorder and the KITTI scan export through one interface. Every callback defaults to
-//! doing nothing (as ripgrep's `Sink`), so a sink implements only what it writes.
+//! Output sinks: what the run reports as it goes (sweeps, vehicles, detections, the channel's
+//! message events), received by the recorder and the KITTI scan export through one interface.
+//! Every callback defaults to doing nothing (as ripgrep's `Sink`), so a sink implements only
+//! what it writes.
 //!
 //! ```text
-//!  run --sweep(t, cav, frames, cloud)-->  +--> RecordingSink (foxglove MCAP)
-//!      --vehicles(t, world)----------->   +--> KittiScans (kitti/<cav>/<n>.bin, times, GT)
-//!      --frame(ego frame, evaluated)-->   +--> BevSnapshot (plots/bev_snapshot)
+//!  run --sweep(t, cav, frames, cloud)-->  +--> RecordingSink (Foxglove SDK: MCAP file and/or
+//!      --vehicles(t, world)----------->   |                  live WebSocket view)
+//!      --frame(ego frame, evaluated)-->   +--> KittiScans (kitti/<cav>/<n>.bin, times, GT)
+//!      --message(delivered / dropped)->   +--> BevSnapshot (plots/bev_snapshot)
 //!      --finish()------------------->
 //! ```
 
 use super::error::{rec_err, RunError};
 use crate::kernel::SimTime;
-use crate::record::Recorder;
+use crate::record::{LinkViz, LiveOptions, RecordParams, Recorder};
 use crate::world::World;
 use slammot_algos::{OrientedBox, PointCloud, Pose2, Pose3, Se3};
 use slammot_reports::export::{write_kitti_bin, write_kitti_poses};
@@ -51,6 +53,21 @@ pub struct FrameEvent<'a> {
     pub cavs: &'a [(u32, Pose2)],
 }
 
+/// A message event of the channel as the sinks see it.
+pub struct MessageEvent<'a> {
+    pub t: SimTime,
+    /// Whether the message reached `to` (false: dropped).
+    pub delivered: bool,
+    /// Sender name and antenna position in the world [m] (when it is in the scenario).
+    pub from: (&'a str, Option<[f64; 3]>),
+    /// Receiver name and antenna position; `None` for a drop at the sender.
+    pub to: Option<(&'a str, Option<[f64; 3]>)>,
+    /// Short label (size and latency, or the drop reason).
+    pub label: &'a str,
+    /// The event log's line for it.
+    pub line: &'a str,
+}
+
 /// Receives the run's events for an output. Errors stop the run (outputs already written stay).
 pub trait Sink: Send {
     fn sweep(&mut self, _e: &SweepEvent<'_>) -> Result<(), RunError> {
@@ -64,30 +81,61 @@ pub trait Sink: Send {
     fn frame(&mut self, _e: &FrameEvent<'_>) -> Result<(), RunError> {
         Ok(())
     }
+    /// A message of the channel was delivered or dropped.
+    fn message(&mut self, _e: &MessageEvent<'_>) -> Result<(), RunError> {
+        Ok(())
+    }
     /// The run ended: flush and close.
     fn finish(self: Box<Self>) -> Result<(), RunError> {
         Ok(())
     }
 }
 
-/// The MCAP recording of `--record FILE`.
+/// The recording of `--record FILE` and the live view of `--live`: one recorder, whose
+/// Foxglove context feeds the MCAP file, the WebSocket server, or both.
 pub struct RecordingSink {
     recorder: Recorder<std::io::BufWriter<std::fs::File>>,
+    /// Links of the messages since the last ground-truth instant, drawn at the next one.
+    links: Vec<LinkViz>,
+    /// Whether `/links` last showed any link (an empty update then clears them).
+    links_shown: bool,
 }
 
 impl RecordingSink {
     /// Creates the file (and its folder) and writes the static scene.
     pub fn create(path: &Path, world: &World) -> Result<Self, RunError> {
-        // The recording may go into the output folder, which need not exist yet.
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)
-                .map_err(|err| RunError::Io { path: dir.to_path_buf(), err })?;
+        Self::new(Some(path), None, world)
+    }
+
+    /// A recording into `path` (if any), served live as `live` says (if any); writes the
+    /// static scene. The live view's address is printed on stderr.
+    pub fn new(
+        path: Option<&Path>,
+        live: Option<&LiveOptions>,
+        world: &World,
+    ) -> Result<Self, RunError> {
+        let mut recorder = match path {
+            Some(path) => {
+                // The recording may go into the output folder, which need not exist yet.
+                if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(dir)
+                        .map_err(|err| RunError::Io { path: dir.to_path_buf(), err })?;
+                }
+                Recorder::create(path).map_err(rec_err)?
+            }
+            None => Recorder::without_file(RecordParams::default()),
+        };
+        if let Some(opts) = live {
+            let port = recorder.serve_live(opts).map_err(rec_err)?;
+            eprintln!(
+                "live view: ws://{}:{port} (Foxglove: open connection), pace {}",
+                opts.host, opts.pace
+            );
         }
-        let mut recorder = Recorder::create(path).map_err(rec_err)?;
         recorder
             .static_scene(0, world.static_scene(), &world.lane_polylines(1.0))
             .map_err(rec_err)?;
-        Ok(Self { recorder })
+        Ok(Self { recorder, links: Vec::new(), links_shown: false })
     }
 }
 
@@ -99,12 +147,33 @@ impl Sink for RecordingSink {
     }
 
     fn vehicles(&mut self, t: SimTime, world: &World) -> Result<(), RunError> {
-        super::tallies::record_vehicles(&mut self.recorder, world, t).map_err(rec_err)
+        super::tallies::record_vehicles(&mut self.recorder, world, t).map_err(rec_err)?;
+        if !self.links.is_empty() || self.links_shown {
+            self.recorder.links(t.0, &self.links).map_err(rec_err)?;
+            self.links_shown = !self.links.is_empty();
+            self.links.clear();
+        }
+        Ok(())
     }
 
     fn frame(&mut self, e: &FrameEvent<'_>) -> Result<(), RunError> {
         let topic = format!("/cav/{}/detections", e.name);
         self.recorder.detections(e.t.0, &topic, e.detections).map_err(rec_err)
+    }
+
+    fn message(&mut self, e: &MessageEvent<'_>) -> Result<(), RunError> {
+        self.recorder.channel_event(e.t.0, e.delivered, "channel", e.line).map_err(rec_err)?;
+        if let (Some(from_m), Some((to_name, Some(to_m)))) = (e.from.1, e.to) {
+            self.links.push(LinkViz {
+                from_name: e.from.0.to_string(),
+                to_name: to_name.to_string(),
+                from_m,
+                to_m,
+                delivered: e.delivered,
+                label: e.label.to_string(),
+            });
+        }
+        Ok(())
     }
 
     fn finish(self: Box<Self>) -> Result<(), RunError> {

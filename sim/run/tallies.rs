@@ -78,8 +78,8 @@ impl SensorLog {
 }
 
 /// Records the vehicle boxes of one ground-truth instant (the CAV frames go with their sweeps).
-pub fn record_vehicles(
-    r: &mut Recorder<std::io::BufWriter<std::fs::File>>,
+pub fn record_vehicles<W: std::io::Write + std::io::Seek + Send + 'static>(
+    r: &mut Recorder<W>,
     world: &World,
     t: SimTime,
 ) -> Result<(), crate::record::RecordError> {
