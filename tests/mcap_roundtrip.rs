@@ -392,3 +392,30 @@ fn same_input_same_bytes() -> TestResult {
     }
     Ok(())
 }
+
+/// Messages per topic of any recording, read with the `mcap` crate from its summary section and
+/// counted again by streaming every message: `SLAMMOT_RECORDING=run.mcap cargo test --test
+/// mcap_roundtrip -- --ignored --nocapture`.
+#[test]
+#[ignore = "reads the recording named by SLAMMOT_RECORDING"]
+fn messages_per_topic_of_a_recording() -> TestResult {
+    let path = std::env::var_os("SLAMMOT_RECORDING").ok_or("SLAMMOT_RECORDING is not set")?;
+    let bytes = std::fs::read(&path)?;
+    let summary = mcap::Summary::read(&bytes)?.ok_or("no summary section")?;
+    let stats = summary.stats.as_ref().ok_or("no statistics")?;
+    let mut from_summary: BTreeMap<String, u64> = BTreeMap::new();
+    for (id, n) in &stats.channel_message_counts {
+        let topic = summary.channels.get(id).map_or("?".to_string(), |c| c.topic.clone());
+        *from_summary.entry(topic).or_default() += n;
+    }
+    let mut streamed: BTreeMap<String, u64> = BTreeMap::new();
+    for msg in mcap::MessageStream::new(&bytes)? {
+        *streamed.entry(msg?.channel.topic.clone()).or_default() += 1;
+    }
+    assert_eq!(streamed, from_summary);
+    println!("{} bytes, {} messages", bytes.len(), stats.message_count);
+    for (topic, n) in &streamed {
+        println!("{topic}\t{n}");
+    }
+    Ok(())
+}
