@@ -5,7 +5,7 @@
 use super::*;
 use crate::world::scene::{Shape, StaticKind, StaticObject, StaticScene};
 use foxglove::Decode;
-use slammot_algos::{Box3, LidarPoint, OrientedBox, Pose2, Pose3};
+use slammot_algos::{Box3, LidarPoint, OrientedBox, Pose3};
 use std::io::Cursor;
 
 fn scene() -> StaticScene {
