@@ -16,6 +16,7 @@ mod error;
 pub mod lane;
 mod locate;
 mod overrides;
+mod plot_columns;
 mod polygon;
 mod problems;
 mod raw;
@@ -30,7 +31,7 @@ pub use locate::line_col;
 pub use types::*;
 pub use validate::{CONNECT_TOL_DEG, CONNECT_TOL_M};
 
-use locate::Locator;
+pub(crate) use locate::Locator;
 use raw::RawScenario;
 use std::path::Path;
 
@@ -96,6 +97,33 @@ pub fn parse_scenario_with_overrides(
     let scenario = validate::scenario(&mut checks, &raw, file_name);
     if checks.problems.is_empty() {
         checks.problems.extend(vehicle_names::check_vehicle_names(&scenario));
+    }
+    let mut sweep_issue = None;
+    if checks.problems.is_empty() {
+        match crate::sweep::parse_sweep(&raw.sweep, file_name, src) {
+            Ok(spec) => {
+                let cavs: Vec<&str> =
+                    scenario.traffic.vehicles.iter().map(|v| v.name.as_str()).collect();
+                let labels = spec.label_columns();
+                plot_columns::check(&mut checks, &scenario.output.plots, &labels, &cavs);
+            }
+            Err(crate::sweep::SweepError::Spec { line, col, key, msg, .. }) if line > 0 => {
+                let (key, message) = (key, msg);
+                sweep_issue = Some(Issue {
+                    file: file_name.to_string(),
+                    line,
+                    col,
+                    key,
+                    message,
+                    from_override: false,
+                });
+            }
+            Err(crate::sweep::SweepError::Spec { key, msg, .. }) => checks.fail(key, msg),
+            Err(e) => checks.fail("sweep", e.to_string()),
+        }
+    }
+    if let Some(i) = sweep_issue {
+        return Err(ScenarioError::Invalid(vec![i]));
     }
     if checks.problems.is_empty() {
         return Ok(scenario);

@@ -56,9 +56,7 @@ fn meta(c: &mut Checks, m: &RawMeta) -> ScenarioMeta {
         }
     };
     c.positive("scenario.duration_s", m.duration_s);
-    if m.duration_s > 3600.0 {
-        c.fail("scenario.duration_s", format!("must be <= 3600, got {}", m.duration_s));
-    }
+    c.at_most("scenario.duration_s", m.duration_s, 0.0, 3600.0, "s");
     ScenarioMeta {
         name,
         description: m.description.clone(),
@@ -73,6 +71,7 @@ fn traffic(c: &mut Checks, t: &RawTraffic, world: &WorldSpec) -> TrafficSpec {
     }
     c.half_open("traffic.desired_speed_jitter_frac", t.desired_speed_jitter_frac, 0.0, 1.0);
     c.non_negative("traffic.start_time_jitter_s", t.start_time_jitter_s);
+    c.at_most("traffic.start_time_jitter_s", t.start_time_jitter_s, 0.0, 60.0, "s");
     let i = &t.idm;
     c.positive("traffic.idm.accel_mps2", i.accel_mps2);
     c.positive("traffic.idm.comfort_decel_mps2", i.comfort_decel_mps2);
@@ -84,11 +83,30 @@ fn traffic(c: &mut Checks, t: &RawTraffic, world: &WorldSpec) -> TrafficSpec {
     c.non_negative("traffic.idm.time_headway_s", i.time_headway_s);
     c.positive("traffic.idm.exponent", i.exponent);
     c.positive("traffic.idm.max_lateral_accel_mps2", i.max_lateral_accel_mps2);
+    for (key, v, hi, unit) in [
+        ("traffic.idm.accel_mps2", i.accel_mps2, 10.0, "m/s^2"),
+        ("traffic.idm.comfort_decel_mps2", i.comfort_decel_mps2, 10.0, "m/s^2"),
+        ("traffic.idm.max_decel_mps2", i.max_decel_mps2, 15.0, "m/s^2"),
+        ("traffic.idm.min_gap_m", i.min_gap_m, 50.0, "m"),
+        ("traffic.idm.time_headway_s", i.time_headway_s, 10.0, "s"),
+        ("traffic.idm.exponent", i.exponent, 10.0, ""),
+        ("traffic.idm.max_lateral_accel_mps2", i.max_lateral_accel_mps2, 15.0, "m/s^2"),
+    ] {
+        c.at_most(key, v, 0.0, hi, unit);
+    }
     let j = &t.junction;
     c.non_negative("traffic.junction.lateral_clearance_m", j.lateral_clearance_m);
     c.non_negative("traffic.junction.longitudinal_margin_m", j.longitudinal_margin_m);
     c.positive("traffic.junction.request_horizon_s", j.request_horizon_s);
     c.non_negative("traffic.junction.yield_gap_s", j.yield_gap_s);
+    for (key, v, hi, unit) in [
+        ("traffic.junction.lateral_clearance_m", j.lateral_clearance_m, 10.0, "m"),
+        ("traffic.junction.longitudinal_margin_m", j.longitudinal_margin_m, 50.0, "m"),
+        ("traffic.junction.request_horizon_s", j.request_horizon_s, 60.0, "s"),
+        ("traffic.junction.yield_gap_s", j.yield_gap_s, 60.0, "s"),
+    ] {
+        c.at_most(key, v, 0.0, hi, unit);
+    }
     let geoms: Vec<LaneGeom> = world.lanes.iter().map(LaneGeom::new).collect();
     let vehicles: Vec<VehicleSpec> =
         t.vehicles.iter().enumerate().map(|(n, v)| vehicle(c, n, v, world, &geoms)).collect();
@@ -142,19 +160,19 @@ fn vehicle(
     c.positive(&format!("{k}.length_m"), length_m);
     c.positive(&format!("{k}.width_m"), width_m);
     c.positive(&format!("{k}.height_m"), height_m);
+    c.at_most(&format!("{k}.length_m"), length_m, 0.0, 30.0, "m");
+    c.at_most(&format!("{k}.width_m"), width_m, 0.0, 5.0, "m");
+    c.at_most(&format!("{k}.height_m"), height_m, 0.0, 6.0, "m");
     c.unit(&format!("{k}.reflectivity"), v.reflectivity);
     c.non_negative(&format!("{k}.desired_speed_mps"), v.desired_speed_mps);
-    if v.desired_speed_mps > 70.0 {
-        c.fail(
-            format!("{k}.desired_speed_mps"),
-            format!("must be <= 70, got {}", v.desired_speed_mps),
-        );
-    }
+    c.at_most(&format!("{k}.desired_speed_mps"), v.desired_speed_mps, 0.0, 70.0, "m/s");
     let initial_speed_mps = v.initial_speed_mps.unwrap_or(v.desired_speed_mps);
     if v.initial_speed_mps.is_some() {
         c.non_negative(&format!("{k}.initial_speed_mps"), initial_speed_mps);
+        c.at_most(&format!("{k}.initial_speed_mps"), initial_speed_mps, 0.0, 70.0, "m/s");
     }
     c.non_negative(&format!("{k}.start_time_s"), v.start_time_s);
+    c.at_most(&format!("{k}.start_time_s"), v.start_time_s, 0.0, 3600.0, "s");
     c.non_negative(&format!("{k}.offset_m"), v.offset_m);
     let route_lanes = route(c, &k, &v.route, world, geoms);
     if route_lanes.len() == v.route.len() && !route_lanes.is_empty() {
@@ -247,6 +265,12 @@ fn sensors(c: &mut Checks, s: &RawSensors) -> SensorParams {
         c.fail("sensors.lidar.fov_lower_deg", "must be < sensors.lidar.fov_upper_deg");
     }
     c.positive("sensors.lidar.range_m", l.range_m);
+    c.at_most("sensors.lidar.range_m", l.range_m, 0.0, 1000.0, "m");
+    c.at_most("sensors.lidar.rotation_hz", l.rotation_hz, 0.0, 100.0, "Hz");
+    c.at_most("sensors.lidar.frame_rate_hz", l.frame_rate_hz, 0.0, 100.0, "Hz");
+    c.at_most("sensors.lidar.points_per_second", l.points_per_second, 0.0, 1e8, "points/s");
+    c.at_most("sensors.lidar.range_noise_m", l.range_noise_m, 0.0, 10.0, "m");
+    c.at_most("sensors.lidar.mount_height_m", l.mount_height_m, 0.0, 10.0, "m");
     c.positive("sensors.lidar.rotation_hz", l.rotation_hz);
     c.positive("sensors.lidar.frame_rate_hz", l.frame_rate_hz);
     let ratio = l.rotation_hz / l.frame_rate_hz;
@@ -270,11 +294,25 @@ fn sensors(c: &mut Checks, s: &RawSensors) -> SensorParams {
         c.fail("sensors.gnss.degraded_factor", format!("must be >= 1, got {}", g.degraded_factor));
     }
     c.non_negative("sensors.gnss.degraded_within_m", g.degraded_within_m);
+    c.at_most("sensors.gnss.rate_hz", g.rate_hz, 0.0, 100.0, "Hz");
+    c.at_most("sensors.gnss.sigma_m", g.sigma_m, 0.0, 1000.0, "m");
+    c.at_most("sensors.gnss.degraded_factor", g.degraded_factor, 1.0, 1000.0, "");
+    c.at_most("sensors.gnss.degraded_within_m", g.degraded_within_m, 0.0, 10_000.0, "m");
     let o = &s.odometry;
     c.positive("sensors.odometry.rate_hz", o.rate_hz);
     c.non_negative("sensors.odometry.speed_noise_frac", o.speed_noise_frac);
     c.non_negative("sensors.odometry.yaw_rate_noise_rps", o.yaw_rate_noise_rps);
     c.non_negative("sensors.odometry.yaw_rate_bias_sigma_rps", o.yaw_rate_bias_sigma_rps);
+    c.at_most("sensors.odometry.rate_hz", o.rate_hz, 0.0, 1000.0, "Hz");
+    c.at_most("sensors.odometry.speed_noise_frac", o.speed_noise_frac, 0.0, 1.0, "");
+    c.at_most("sensors.odometry.yaw_rate_noise_rps", o.yaw_rate_noise_rps, 0.0, 10.0, "rad/s");
+    c.at_most(
+        "sensors.odometry.yaw_rate_bias_sigma_rps",
+        o.yaw_rate_bias_sigma_rps,
+        0.0,
+        1.0,
+        "rad/s",
+    );
     let drift = drift(c, &s.drift);
     SensorParams {
         lidar: LidarParams {

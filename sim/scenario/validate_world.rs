@@ -6,6 +6,7 @@ use super::types::*;
 
 pub fn world(c: &mut Checks, w: &RawWorld) -> WorldSpec {
     c.point("world.ground_z_m", [w.ground_z_m, 0.0]);
+    c.within("world.ground_z_m", w.ground_z_m, -10_000.0, 10_000.0, "m");
     c.unit("world.ground_reflectivity", w.ground_reflectivity);
     if w.lanes.is_empty() {
         c.fail(
@@ -47,10 +48,12 @@ fn lane(c: &mut Checks, i: usize, l: &RawLane) -> LaneSpec {
         match (s.straight_m, s.arc_radius_m, s.arc_angle_deg) {
             (Some(len), None, None) => {
                 c.positive(&format!("{sk}.straight_m"), len);
+                c.at_most(&format!("{sk}.straight_m"), len, 0.0, 10_000.0, "m");
                 segments.push(Segment::Straight { straight_m: len });
             }
             (None, Some(r), Some(a)) => {
                 c.positive(&format!("{sk}.arc_radius_m"), r);
+                c.at_most(&format!("{sk}.arc_radius_m"), r, 0.0, 10_000.0, "m");
                 if !(a.is_finite() && a != 0.0 && a.abs() <= 360.0) {
                     c.fail(
                         format!("{sk}.arc_angle_deg"),
@@ -71,6 +74,7 @@ fn lane(c: &mut Checks, i: usize, l: &RawLane) -> LaneSpec {
 fn building(c: &mut Checks, i: usize, b: &super::raw::RawBuilding) -> BuildingSpec {
     let k = format!("world.buildings[{i}]");
     c.positive(&format!("{k}.height_m"), b.height_m);
+    c.at_most(&format!("{k}.height_m"), b.height_m, 0.0, 1000.0, "m");
     c.unit(&format!("{k}.reflectivity"), b.reflectivity);
     let n_bad = c.problems.len();
     let mut footprint: Vec<[f64; 2]> = b
@@ -114,6 +118,14 @@ fn tree(c: &mut Checks, i: usize, t: &super::raw::RawTree) -> TreeSpec {
     c.positive(&format!("{k}.trunk_height_m"), t.trunk_height_m);
     c.positive(&format!("{k}.crown_radius_m"), t.crown_radius_m);
     c.positive(&format!("{k}.crown_center_height_m"), t.crown_center_height_m);
+    for (name, v) in [
+        ("trunk_radius_m", t.trunk_radius_m),
+        ("trunk_height_m", t.trunk_height_m),
+        ("crown_radius_m", t.crown_radius_m),
+        ("crown_center_height_m", t.crown_center_height_m),
+    ] {
+        c.at_most(&format!("{k}.{name}"), v, 0.0, 100.0, "m");
+    }
     c.unit(&format!("{k}.reflectivity"), t.reflectivity);
     TreeSpec {
         position,
@@ -130,6 +142,8 @@ fn pole(c: &mut Checks, i: usize, p: &super::raw::RawPole) -> PoleSpec {
     let position = required_position(c, &k, &p.position);
     c.positive(&format!("{k}.radius_m"), p.radius_m);
     c.positive(&format!("{k}.height_m"), p.height_m);
+    c.at_most(&format!("{k}.radius_m"), p.radius_m, 0.0, 10.0, "m");
+    c.at_most(&format!("{k}.height_m"), p.height_m, 0.0, 100.0, "m");
     c.unit(&format!("{k}.reflectivity"), p.reflectivity);
     PoleSpec { position, radius_m: p.radius_m, height_m: p.height_m, reflectivity: p.reflectivity }
 }
@@ -141,6 +155,9 @@ fn parked(c: &mut Checks, i: usize, p: &super::raw::RawParkedCar) -> ParkedCarSp
     c.positive(&format!("{k}.length_m"), p.length_m);
     c.positive(&format!("{k}.width_m"), p.width_m);
     c.positive(&format!("{k}.height_m"), p.height_m);
+    c.at_most(&format!("{k}.length_m"), p.length_m, 0.0, 30.0, "m");
+    c.at_most(&format!("{k}.width_m"), p.width_m, 0.0, 5.0, "m");
+    c.at_most(&format!("{k}.height_m"), p.height_m, 0.0, 6.0, "m");
     c.unit(&format!("{k}.reflectivity"), p.reflectivity);
     ParkedCarSpec {
         position,
