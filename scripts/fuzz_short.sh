@@ -11,6 +11,7 @@ target_dir="${CARGO_TARGET_DIR:-target}"
 cargo afl build --release
 export AFL_SKIP_CPUFREQ=1 AFL_NO_UI=1 AFL_I_DONT_CARE_ABOUT_MISSING_CRASHES=1 AFL_NO_AFFINITY=1
 found=0
+mkdir -p out
 for t in $targets; do
     case "$t" in
         scenario) bin=(scenario) ;;
