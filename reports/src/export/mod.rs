@@ -31,7 +31,7 @@ pub use boxes_csv::{
 pub use g2o::{read_g2o, write_g2o, G2oEdge, G2oGraph, G2oVertex};
 pub use kitti::{read_kitti_bin, write_kitti_bin};
 pub use kitti_poses::{read_kitti_poses, write_kitti_poses};
-pub use mot::{read_mot_tracks, write_mot_tracks, TrackRow};
+pub use mot::{mot_frames, read_mot_tracks, write_mot_tracks, TrackRow};
 pub use tum::{read_tum, write_tum, write_tum_se3};
 
 use thiserror::Error;

@@ -12,7 +12,8 @@
 //! and ids are 0-based; the writer adds 1 and the reader subtracts 1 (0 is rejected).
 
 use super::{parse_field, ExportError};
-use crate::metrics::tracking::TrackObject;
+use crate::metrics::tracking::{TrackFrame, TrackObject};
+use std::collections::BTreeMap;
 use std::io::{Read, Write};
 
 /// One track hypothesis (or ground-truth object) at one frame, 0-based frame and id.
@@ -90,4 +91,26 @@ pub fn read_mot_tracks<R: Read>(r: R) -> Result<Vec<TrackRow>, ExportError> {
         });
     }
     Ok(out)
+}
+
+/// Groups ground-truth and hypothesis rows by frame: one [`TrackFrame`] per frame number
+/// present in either list, ascending, objects in the order given. Frames absent from both lists
+/// are not produced (py-motmetrics only sees the frames it is given).
+pub fn mot_frames(ground_truth: &[TrackRow], hypotheses: &[TrackRow]) -> Vec<TrackFrame> {
+    let mut by_frame: BTreeMap<u32, TrackFrame> = BTreeMap::new();
+    for r in ground_truth {
+        by_frame
+            .entry(r.frame)
+            .or_insert_with(|| TrackFrame { frame: r.frame, ..Default::default() })
+            .ground_truth
+            .push(r.object);
+    }
+    for r in hypotheses {
+        by_frame
+            .entry(r.frame)
+            .or_insert_with(|| TrackFrame { frame: r.frame, ..Default::default() })
+            .hypotheses
+            .push(r.object);
+    }
+    by_frame.into_values().collect()
 }

@@ -106,7 +106,7 @@ pub fn clear_mot(
     Ok(out)
 }
 
-fn check_unique(f: &TrackFrame) -> Result<(), MetricError> {
+pub(super) fn check_unique(f: &TrackFrame) -> Result<(), MetricError> {
     for (what, list) in [("ground-truth", &f.ground_truth), ("hypothesis", &f.hypotheses)] {
         let mut seen = std::collections::BTreeSet::new();
         if let Some(o) = list.iter().find(|o| !seen.insert(o.id)) {

@@ -26,15 +26,21 @@
 //! distance, so its MOTP is in m^2; ours is in metres (the nuScenes convention). Its extra
 //! switch categories (transfer, ascend, migrate) are not reported; `num_switches` equals its
 //! `num_switches`.
+//!
+//! Identity metrics ([`identity_metrics`], IDF1 / IDP / IDR of Ristani et al. 2016) bind each
+//! ground-truth trajectory to at most one hypothesis trajectory for the whole sequence, by a
+//! global minimum-cost assignment, with the same gate; see `identity.rs`.
 
 mod assignment;
 mod clear_mot;
+mod identity;
 mod rmse;
 #[cfg(test)]
 mod tests;
 
 pub use assignment::{gated_assignment, hungarian};
 pub use clear_mot::{clear_mot, ClearMotParams, ClearMotResult, MatchRecord};
+pub use identity::{identity_metrics, IdentityPair, IdentityResult};
 pub use rmse::{per_object_rmse, pooled_rmse, ObjectRmse, RmseComponents};
 
 use serde::{Deserialize, Serialize};
