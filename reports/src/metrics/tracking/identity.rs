@@ -316,9 +316,13 @@ mod tests {
             let frames: Vec<TrackFrame> = (0..6)
                 .map(|f| {
                     let pick = |ids: u32, next: &mut dyn FnMut(u64) -> u64| -> Vec<TrackObject> {
-                        (0..ids)
-                            .filter_map(|i| (next(3) > 0).then(|| obj(i, (next(5) * 2) as f64)))
-                            .collect()
+                        let mut out = Vec::new();
+                        for i in 0..ids {
+                            if next(3) > 0 {
+                                out.push(obj(i, (next(5) * 2) as f64));
+                            }
+                        }
+                        out
                     };
                     let gt = pick(no, &mut next);
                     let hyp = pick(nh, &mut next);
