@@ -5,7 +5,7 @@
 //!
 //! ```text
 //!   per-frame boxes (world frame) ----> metrics::detection  --> AP@0.3/0.5/0.7, range buckets
-//!   GT objects + track hypotheses ----> metrics::tracking   --> MOTA, MOTP, IDSW, Frag, RMSE
+//!   GT objects + track hypotheses ----> metrics::tracking   --> MOTA, MOTP, IDSW, Frag, IDF1, RMSE
 //!   GT poses + estimated poses -------> metrics::trajectory --> ATE mean/RMSE, RPE
 //!   descriptor distances, keypoints --> metrics::place_recognition --> Recall@k, PR-AUC, P/R
 //!   bytes per link per frame ---------> metrics::comm       --> CommVol (ego, all links, OPV2V)

@@ -94,6 +94,30 @@ fn mot_round_trip_is_one_based() {
 }
 
 #[test]
+fn mot_frames_groups_rows_by_frame() {
+    let row = |frame: u32, id: u32| TrackRow {
+        frame,
+        object: TrackObject::new(id, id as f64, 0.0, 0.0, 0.0),
+        length_m: 4.5,
+        width_m: 1.8,
+        score: 1.0,
+    };
+    // Frame 2 has hypotheses only, frame 5 ground truth only, frame 3 nothing (not produced).
+    let gt = [row(5, 1), row(0, 1), row(0, 2)];
+    let hyp = [row(2, 7), row(0, 9)];
+    let frames = mot_frames(&gt, &hyp);
+    let summary: Vec<(u32, Vec<u32>, Vec<u32>)> = frames
+        .iter()
+        .map(|f| {
+            let ids = |v: &[TrackObject]| v.iter().map(|o| o.id).collect::<Vec<_>>();
+            (f.frame, ids(&f.ground_truth), ids(&f.hypotheses))
+        })
+        .collect();
+    assert_eq!(summary, vec![(0, vec![1, 2], vec![9]), (2, vec![], vec![7]), (5, vec![1], vec![])]);
+    assert!(mot_frames(&[], &[]).is_empty());
+}
+
+#[test]
 fn detection_and_ground_truth_csv_round_trip() {
     let b = OrientedBox::new(100.123456, -20.5, 1.25, 3.9, 1.6);
     let dets = vec![DetectionRow { frame: 3, ego: 1, t_ns: 300_000_000, bbox: b, score: 0.875 }];
