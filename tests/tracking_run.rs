@@ -49,6 +49,19 @@ fn the_tracker_reports_clear_mot_the_ego_pose_and_its_files() -> Result<(), BoxE
     let mota = must(m, "mota", out.seed);
     assert!((mota - (1.0 - (fp + fn_ + sw) / gt)).abs() < 1e-12, "MOTA is its definition");
     assert!(must(m, "mot_matches", out.seed) > 0.0, "the tracker confirms tracks that match");
+    let (idtp, idfp, idfn) = (
+        must(m, "mot_idtp", out.seed),
+        must(m, "mot_idfp", out.seed),
+        must(m, "mot_idfn", out.seed),
+    );
+    assert_eq!(idtp + idfn, gt, "every ground-truth object-frame is an IDTP or an IDFN");
+    let idf1 = must(m, "idf1", out.seed);
+    assert!(
+        (idf1 - 2.0 * idtp / (2.0 * idtp + idfp + idfn)).abs() < 1e-12,
+        "IDF1 is its definition"
+    );
+    let hyps = must(m, "mot_tracks_per_frame", out.seed) * frames;
+    assert!((idtp + idfp - hyps).abs() < 1e-6, "every track object-frame is an IDTP or an IDFP");
     let motp = must(m, "motp_m", out.seed);
     assert!((0.0..=2.0).contains(&motp), "MOTP within the 2 m gate: {motp}");
     let ate = must(m, "track_ego_ate_rmse_m", out.seed);

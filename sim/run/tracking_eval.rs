@@ -25,7 +25,7 @@ use crate::vehicle::tracking::TrackEstimate;
 use slammot_algos::{Pose2, Pose3, Se3};
 use slammot_reports::export::{write_mot_tracks, TrackRow};
 use slammot_reports::metrics::tracking::{
-    clear_mot, pooled_rmse, ClearMotParams, MatchRecord, TrackFrame, TrackObject,
+    clear_mot, identity_metrics, pooled_rmse, ClearMotParams, MatchRecord, TrackFrame, TrackObject,
 };
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -116,8 +116,9 @@ impl Sim<'_> {
         self.tracking.per_ego.entry(cav as u32).or_default().push(f);
     }
 
-    /// `mota`, `motp_m` and the `mot_*` counts over every tracking ego (counts summed, so MOTA is
-    /// over all their ground-truth object-frames), and `track_rmse_<class>_*`. Nothing without
+    /// `mota`, `motp_m`, `idf1`, `idp`, `idr` and the `mot_*` counts over every tracking ego
+    /// (counts summed, so MOTA and IDF1 are over all their ground-truth object-frames), and
+    /// `track_rmse_<class>_*`. Nothing without
     /// tracking egos.
     pub fn tracking_metrics(&self, m: &mut crate::sweep::Metrics) {
         if self.tracking.per_ego.is_empty() {
@@ -128,10 +129,16 @@ impl Sim<'_> {
             (0, 0, 0, 0, 0, 0, 0);
         let (mut mt, mut ml, mut objects, mut dist_sum) = (0, 0, 0, 0.0);
         let mut hyps = 0usize;
+        let (mut idtp, mut idfp, mut idfn) = (0, 0, 0);
         let mut by_class: BTreeMap<&str, Vec<MatchRecord>> = BTreeMap::new();
         for ego_frames in self.tracking.per_ego.values() {
             let tf: Vec<TrackFrame> = ego_frames.iter().map(|f| f.frame.clone()).collect();
             let Ok(r) = clear_mot(&tf, &params) else { continue };
+            if let Ok(id) = identity_metrics(&tf, params.gate_m) {
+                idtp += id.idtp;
+                idfp += id.idfp;
+                idfn += id.idfn;
+            }
             gt += r.num_gt;
             matches += r.num_matches;
             fp += r.num_false_positives;
@@ -168,6 +175,16 @@ impl Sim<'_> {
             ("mot_mostly_tracked", mt),
             ("mot_mostly_lost", ml),
         ] {
+            m.insert(name, v as i64);
+        }
+        // IDF1 from the summed identity counts: 2 IDTP / (2 IDTP + IDFP + IDFN).
+        let id_den = 2 * idtp + idfp + idfn;
+        m.insert("idf1", if id_den > 0 { 2.0 * idtp as f64 / id_den as f64 } else { f64::NAN });
+        let ratio =
+            |a: usize, b: usize| if a + b > 0 { a as f64 / (a + b) as f64 } else { f64::NAN };
+        m.insert("idp", ratio(idtp, idfp));
+        m.insert("idr", ratio(idtp, idfn));
+        for (name, v) in [("mot_idtp", idtp), ("mot_idfp", idfp), ("mot_idfn", idfn)] {
             m.insert(name, v as i64);
         }
         m.insert("mot_tracks_per_frame", hyps as f64 / frames.max(1) as f64);
