@@ -42,24 +42,40 @@ fn widen(j: &Jacobian<3>) -> StateJacobian3 {
 /// `measured` is the detected box pose in the keyframe's sensor frame (a non-keyframe detection
 /// already turned into a virtual measurement `T_k*^-1 T_k Z`). The algebra is the back end's
 /// [`BetweenFactor`] from `X` to `P(O)`.
+///
+/// With `heading_ambiguous`, a box and the same box turned by pi are one measurement (a box
+/// detector without a direction classifier cannot tell its front from its back): the factor is
+/// a max-mixture of the two headings, taking at each linearisation the one whose yaw residual is
+/// within pi/2 (the nearer), so a detection facing backwards pulls neither the object's heading
+/// nor the ego's yaw by pi.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ObjectPerceptionFactor {
     pub measured: Pose2,
     pub information: Information,
+    pub heading_ambiguous: bool,
 }
 
 impl ObjectPerceptionFactor {
-    fn between(&self) -> BetweenFactor {
-        BetweenFactor::new(0, 1, self.measured, self.information)
+    /// The component in force at `(x, o)`: `measured`, or its box turned by pi.
+    fn between(&self, x: &Pose2, o: &ObjectState) -> BetweenFactor {
+        let direct = BetweenFactor::new(0, 1, self.measured, self.information);
+        if !self.heading_ambiguous
+            || direct.residual(x, &o.pose)[2].abs() <= std::f64::consts::FRAC_PI_2
+        {
+            return direct;
+        }
+        let m = self.measured;
+        let turned = Pose2::new(m.x_m, m.y_m, m.yaw_rad + std::f64::consts::PI);
+        BetweenFactor::new(0, 1, turned, self.information)
     }
 
     pub fn residual(&self, x: &Pose2, o: &ObjectState) -> Tangent<3> {
-        self.between().residual(x, &o.pose)
+        self.between(x, o).residual(x, &o.pose)
     }
 
-    /// `(de/dX, de/dO)`.
+    /// `(de/dX, de/dO)` of the component in force.
     pub fn jacobians(&self, x: &Pose2, o: &ObjectState) -> (Jacobian<3>, StateJacobian3) {
-        let (jx, jo) = self.between().jacobians(x, &o.pose);
+        let (jx, jo) = self.between(x, o).jacobians(x, &o.pose);
         (jx, widen(&jo))
     }
 }
@@ -180,15 +196,39 @@ mod tests {
     fn perception_jacobians_match_finite_differences() {
         let x = Pose2::new(1.0, 2.0, -0.4);
         let (o, _) = states();
-        let f = ObjectPerceptionFactor {
-            measured: Pose2::new(2.0, -3.5, 1.2),
+        for heading_ambiguous in [false, true] {
+            let f = ObjectPerceptionFactor {
+                measured: Pose2::new(2.0, -3.5, 1.2),
+                information: Information::identity(),
+                heading_ambiguous,
+            };
+            let (jx, jo) = f.jacobians(&x, &o);
+            let nx = numeric_pose(|x| f.residual(x, &o), &x);
+            let no = numeric_state(|o| f.residual(&x, o), &o);
+            assert!((jx - nx).amax() < 1e-7, "d/dX: {jx} vs {nx}");
+            assert!((jo - no).amax() < 1e-7, "d/dO: {jo} vs {no}");
+        }
+    }
+
+    #[test]
+    fn an_ambiguous_heading_explains_a_box_turned_by_pi_as_the_box_itself() {
+        let x = Pose2::new(1.0, 2.0, -0.4);
+        let (o, _) = states();
+        // The state seen from the keyframe exactly, then the same box turned by pi.
+        let exact = x.inverse().compose(&o.pose);
+        let turned = Pose2::new(exact.x_m, exact.y_m, exact.yaw_rad + std::f64::consts::PI);
+        let f = |measured, heading_ambiguous| ObjectPerceptionFactor {
+            measured,
             information: Information::identity(),
+            heading_ambiguous,
         };
-        let (jx, jo) = f.jacobians(&x, &o);
-        let nx = numeric_pose(|x| f.residual(x, &o), &x);
-        let no = numeric_state(|o| f.residual(&x, o), &o);
-        assert!((jx - nx).amax() < 1e-7, "d/dX: {jx} vs {nx}");
-        assert!((jo - no).amax() < 1e-7, "d/dO: {jo} vs {no}");
+        assert!(f(exact, true).residual(&x, &o).amax() < 1e-12);
+        assert!(f(turned, true).residual(&x, &o).amax() < 1e-12, "turned by pi: no residual");
+        let strict = f(turned, false).residual(&x, &o);
+        assert!((strict[2].abs() - std::f64::consts::PI).abs() < 1e-9, "unambiguous: {strict}");
+        // Within pi/2 of the state, the measured heading is used as it is.
+        let off = Pose2::new(exact.x_m, exact.y_m, exact.yaw_rad + 0.3);
+        assert!((f(off, true).residual(&x, &o)[2] + 0.3).abs() < 1e-9);
     }
 
     #[test]

@@ -36,11 +36,17 @@ pub(crate) struct PerceptionGroup {
     /// The cost of explaining a state by no detection.
     pub null_cost: f64,
     pub exclusive: bool,
+    /// See [`ObjectPerceptionFactor`]'s `heading_ambiguous`.
+    pub heading_ambiguous: bool,
 }
 
 impl PerceptionGroup {
     pub fn factor(&self, detection: usize) -> ObjectPerceptionFactor {
-        ObjectPerceptionFactor { measured: self.measured[detection], information: self.information }
+        ObjectPerceptionFactor {
+            measured: self.measured[detection],
+            information: self.information,
+            heading_ambiguous: self.heading_ambiguous,
+        }
     }
 
     /// `0.5 |e|^2_Omega` of state `row` (of `objects`) against detection `col`; infinite when
@@ -101,6 +107,7 @@ mod tests {
             information: Information::identity(),
             null_cost: 8.0,
             exclusive,
+            heading_ambiguous: true,
         }
     }
 

@@ -25,6 +25,9 @@ pub struct JointGraphParams {
     pub detection_position_sigma_m: f64,
     /// Detection noise of a box heading [rad].
     pub detection_yaw_sigma_rad: f64,
+    /// A detected box's heading is known only up to pi (no direction classifier, as the
+    /// bundled classical detector): its perception factor takes the nearer of the two headings.
+    pub detection_heading_ambiguous: bool,
     /// The null component's cost as a whitened distance: a detection farther than this many
     /// standard deviations from a state explains it worse than nothing. (0, 100]
     pub null_gate_sigma: f64,
@@ -70,6 +73,7 @@ impl Default for JointGraphParams {
             anchor_yaw_sigma_rad: 0.005,
             detection_position_sigma_m: 0.3,
             detection_yaw_sigma_rad: 0.1,
+            detection_heading_ambiguous: true,
             null_gate_sigma: 4.0,
             exclusive_association: true,
             motion_position_noise_m_per_sqrt_s: 0.3,

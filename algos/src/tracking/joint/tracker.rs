@@ -360,6 +360,7 @@ impl JointGraphTracker {
                 information: detection,
                 null_cost: 0.5 * p.null_gate_sigma * p.null_gate_sigma,
                 exclusive: p.exclusive_association,
+                heading_ambiguous: p.detection_heading_ambiguous,
             });
         }
         (g, owner)
