@@ -158,6 +158,15 @@ pub struct TrackerOutput {
 pub trait Tracker: Send {
     fn name(&self) -> &'static str;
     fn on_frame(&mut self, frame: &TrackerFrame) -> TrackerOutput;
+
+    /// Writes the tracker's current window (as the last frame left it) as a g2o pose graph and
+    /// says whether it wrote one: `Ok(false)`, with nothing written, for trackers without a
+    /// graph (`kalman-cv`) or before the first frame. The `joint-graph` format (vertex ids,
+    /// which factors become edges) is in the `joint::g2o` module doc.
+    fn write_g2o(&self, out: &mut dyn std::io::Write) -> std::io::Result<bool> {
+        let _ = out;
+        Ok(false)
+    }
 }
 
 /// The registry of trackers, as a scenario names them.

@@ -49,7 +49,14 @@ pub struct G2oRead {
 
 const UPPER: [(usize, usize); 6] = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)];
 
-fn edge_line(from: usize, to: usize, z: &Pose2, info: &Information) -> String {
+/// `VERTEX_SE2 id x y theta`, numbers in Rust's shortest round-trip form.
+pub(crate) fn vertex_line(id: usize, p: &Pose2) -> String {
+    format!("VERTEX_SE2 {id} {} {} {}", p.x_m, p.y_m, p.yaw_rad)
+}
+
+/// `EDGE_SE2 from to dx dy dtheta` and the upper triangle of `info` row by row, numbers in
+/// Rust's shortest round-trip form.
+pub(crate) fn edge_line(from: usize, to: usize, z: &Pose2, info: &Information) -> String {
     let upper: Vec<String> = UPPER.iter().map(|&(r, c)| format!("{}", info[(r, c)])).collect();
     format!("EDGE_SE2 {from} {to} {} {} {} {}", z.x_m, z.y_m, z.yaw_rad, upper.join(" "))
 }
@@ -58,12 +65,12 @@ fn edge_line(from: usize, to: usize, z: &Pose2, info: &Information) -> String {
 /// order, then the `FIX` line of the anchor.
 pub fn write_g2o<W: Write>(mut w: W, graph: &PoseGraph) -> std::io::Result<()> {
     for (k, p) in graph.poses().iter().enumerate() {
-        writeln!(w, "VERTEX_SE2 {k} {} {} {}", p.x_m, p.y_m, p.yaw_rad)?;
+        writeln!(w, "{}", vertex_line(k, p))?;
     }
     let anchor = graph.len();
     let has_unary = graph.factors().iter().any(|f| f.keys().1.is_none());
     if has_unary {
-        writeln!(w, "VERTEX_SE2 {anchor} 0 0 0")?;
+        writeln!(w, "{}", vertex_line(anchor, &Pose2::IDENTITY))?;
     }
     for f in graph.factors() {
         let line = match f {

@@ -35,9 +35,12 @@
 //!
 //! Files: [`state`] (the object state, CTRV), [`factors`] (eqs. 5-7 and the object prior),
 //! `mixture`, `graph` (variables and linearisation), `solver`, [`params`],
-//! `tracker` (the per-frame recipe and the track management).
+//! `tracker` (the per-frame recipe and the track management), `g2o` (the window as a g2o file:
+//! ego keyframes oldest first, then object states by track id then time; see
+//! [`Tracker::write_g2o`](crate::tracking::Tracker::write_g2o)).
 
 pub mod factors;
+mod g2o;
 mod graph;
 mod mixture;
 pub mod params;

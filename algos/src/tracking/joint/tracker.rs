@@ -432,6 +432,28 @@ impl JointGraphTracker {
         }
     }
 
+    /// The keyframe estimates of the window, oldest first.
+    #[cfg(test)]
+    pub(super) fn keyframe_estimates(&self) -> Vec<Pose2> {
+        self.keyframes.iter().map(|k| k.estimate).collect()
+    }
+
+    /// Every object state of the window with its track id, in the graph's order.
+    #[cfg(test)]
+    pub(super) fn object_estimates(&self) -> Vec<(u32, ObjectState)> {
+        let states = |t: &ObjectTrack| {
+            let id = t.life.id;
+            t.states.iter().map(move |s| (id, s.state)).collect::<Vec<_>>()
+        };
+        self.tracks.iter().flat_map(states).collect()
+    }
+
+    /// The graph of the window as it stands.
+    #[cfg(test)]
+    pub(super) fn window_graph(&self) -> JointGraph {
+        self.build_graph().0
+    }
+
     fn confirmed_tracks(&self) -> Vec<Track> {
         self.tracks
             .iter()
@@ -505,5 +527,17 @@ impl Tracker for JointGraphTracker {
         };
         self.last = Some(out.clone());
         out
+    }
+
+    /// The window as the last frame left it (the estimates of its solve, the tracks that track
+    /// management kept or started), in the format of the `g2o` module doc; nothing before the
+    /// first frame.
+    fn write_g2o(&self, out: &mut dyn std::io::Write) -> std::io::Result<bool> {
+        if self.keyframes.is_empty() {
+            return Ok(false);
+        }
+        let (graph, _) = self.build_graph();
+        super::g2o::write_joint_g2o(out, &graph)?;
+        Ok(true)
     }
 }
