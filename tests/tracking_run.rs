@@ -73,6 +73,11 @@ fn the_tracker_reports_clear_mot_the_ego_pose_and_its_files() -> Result<(), BoxE
     for f in ["mot/cav_w_tracks.txt", "mot/cav_w_gt.txt", "tum/cav_w_track_ego.txt"] {
         assert!(tmp.path().join(f).exists(), "{f}");
     }
+    let g2o = std::fs::read_to_string(tmp.path().join("g2o/cav_w_joint.g2o"))?;
+    let count = |tag: &str| g2o.lines().filter(|l| l.starts_with(tag)).count();
+    assert!(count("VERTEX_SE2 ") > 1, "the final window's ego and object vertices");
+    assert!(count("EDGE_SE2 ") > 0, "its odometry, motion and perception edges");
+    assert!(g2o.lines().last().is_some_and(|l| l.starts_with("FIX ")), "the anchor is fixed");
     Ok(())
 }
 

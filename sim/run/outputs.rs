@@ -104,6 +104,7 @@ impl Sim<'_> {
             write_file(dir, "cslam_attempts.csv", csv.as_bytes())?;
         }
         self.write_tracks(dir)?;
+        self.write_joint_graphs(dir)?;
         self.write_exports(dir)?;
         if self.scn.output.run_plots {
             self.write_plots(dir)?;

@@ -11,6 +11,7 @@
 //!           the AP evaluation), hypotheses (confirmed tracks) }  --> clear_mot per ego, counts
 //!           summed over egos --> mota, motp_m, mot_*; matched pairs --> track_rmse_<class>_*
 //!     --> tracks.csv, mot/<ego>_tracks.txt, mot/<ego>_gt.txt
+//!  per ego at the end: the tracker's final window --> g2o/<ego>_joint.g2o (joint-graph only)
 //! ```
 //!
 //! Distance classes of a matched pair, by the ground-truth object's distance from the ego at
@@ -273,6 +274,20 @@ impl Sim<'_> {
         }
         let p = dir.join("tracks.csv");
         std::fs::write(&p, csv).map_err(|e| io(&p, e))
+    }
+
+    /// `g2o/<ego>_joint.g2o`: every tracking ego's final window (ego keyframes and object
+    /// states, `Tracker::write_g2o`); nothing for trackers without a graph.
+    pub fn write_joint_graphs(&self, dir: &Path) -> Result<(), RunError> {
+        let g2o = dir.join("g2o");
+        for (stack, cav) in self.stacks.iter().zip(&self.cavs) {
+            let p = g2o.join(format!("{}_joint.g2o", cav.name));
+            let io = |err| RunError::Io { path: p.clone(), err };
+            let Some(text) = stack.tracking_graph_g2o().map_err(io)? else { continue };
+            std::fs::create_dir_all(&g2o).map_err(|err| RunError::Io { path: g2o.clone(), err })?;
+            super::files::write_file_at(&p, &text)?;
+        }
+        Ok(())
     }
 }
 

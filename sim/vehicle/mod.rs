@@ -69,6 +69,12 @@ impl VehicleStack {
         self.tracking.is_some()
     }
 
+    /// The tracker's current window as g2o text, for the run to write at its end; `None`
+    /// without a tracker or a graph (see [`tracking::TrackingStage::graph_g2o`]).
+    pub fn tracking_graph_g2o(&self) -> std::io::Result<Option<Vec<u8>>> {
+        self.tracking.as_ref().map_or(Ok(None), |t| t.graph_g2o())
+    }
+
     /// The BEV area the stack detects in (its sensor frame): where its detections are judged.
     pub fn detection_area(&self) -> BevGrid {
         self.perception.grid()

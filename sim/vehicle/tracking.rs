@@ -59,6 +59,14 @@ impl TrackingStage {
         }
     }
 
+    /// The tracker's current window as g2o text (`Tracker::write_g2o`); `None` for trackers
+    /// without a graph and before the first frame.
+    pub fn graph_g2o(&self) -> std::io::Result<Option<Vec<u8>>> {
+        let mut buf = Vec::new();
+        let wrote = self.tracker.write_g2o(&mut buf)?;
+        Ok(wrote.then_some(buf))
+    }
+
     /// The fused detections of a frame, with `indirect` the cooperative SLAM's pose of the
     /// frame's keyframe; `None` when the odometry has no pose of the frame's sweep.
     pub fn on_detections(
