@@ -73,6 +73,11 @@ impl ObjectPerceptionFactor {
         self.between(x, o).residual(x, &o.pose)
     }
 
+    /// The measurement in force at `(x, o)`: `measured`, or its box turned by pi.
+    pub fn measured_at(&self, x: &Pose2, o: &ObjectState) -> Pose2 {
+        self.between(x, o).measured
+    }
+
     /// `(de/dX, de/dO)` of the component in force.
     pub fn jacobians(&self, x: &Pose2, o: &ObjectState) -> (Jacobian<3>, StateJacobian3) {
         let (jx, jo) = self.between(x, o).jacobians(x, &o.pose);

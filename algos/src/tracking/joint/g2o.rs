@@ -90,8 +90,9 @@ fn perception_edges(group: &PerceptionGroup, g: &JointGraph, egos: usize) -> Vec
         .iter()
         .zip(choice)
         .filter_map(|(&object, det)| {
-            let measured: &Pose2 = group.measured.get(det?)?;
-            Some(edge_line(group.ego, egos + object, measured, &group.information))
+            let det = det.filter(|&d| d < group.measured.len())?;
+            let measured = group.factor(det).measured_at(&g.ego[group.ego], &g.objects[object]);
+            Some(edge_line(group.ego, egos + object, &measured, &group.information))
         })
         .collect()
 }
