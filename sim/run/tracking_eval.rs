@@ -119,8 +119,7 @@ impl Sim<'_> {
 
     /// `mota`, `motp_m`, `idf1`, `idp`, `idr` and the `mot_*` counts over every tracking ego
     /// (counts summed, so MOTA and IDF1 are over all their ground-truth object-frames), and
-    /// `track_rmse_<class>_*`. Nothing without
-    /// tracking egos.
+    /// `track_rmse_<class>_*`. Nothing without tracking egos.
     pub fn tracking_metrics(&self, m: &mut crate::sweep::Metrics) {
         if self.tracking.per_ego.is_empty() {
             return;
