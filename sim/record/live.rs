@@ -7,6 +7,9 @@
 //!  foxglove::Context --> WebSocket server on host:port --> clients that subscribed
 //! ```
 //!
+//! The wall clock (`Instant`) only paces the server in `realtime`: it decides when a message is
+//! sent, never what is computed, recorded or reported, so results stay those of the seed.
+//!
 //! A viewer only gets messages logged after it subscribed. The static scene, written once at
 //! the start, is therefore repeated to live viewers every [`LiveOptions::static_repeat_ns`] of
 //! simulated time on a channel of the same topic that only the server carries (the MCAP file
