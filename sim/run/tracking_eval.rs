@@ -26,7 +26,8 @@ use crate::vehicle::tracking::TrackEstimate;
 use slammot_algos::{Pose2, Pose3, Se3};
 use slammot_reports::export::{write_mot_tracks, TrackRow};
 use slammot_reports::metrics::tracking::{
-    clear_mot, identity_metrics, pooled_rmse, ClearMotParams, MatchRecord, TrackFrame, TrackObject,
+    clear_mot, identity_metrics, pooled_rmse, ClearMotParams, ClearMotResult, IdentityResult,
+    MatchRecord, TrackFrame, TrackObject,
 };
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -125,32 +126,13 @@ impl Sim<'_> {
             return;
         }
         let params = ClearMotParams::default();
-        let (mut gt, mut matches, mut fp, mut fn_, mut sw, mut frag, mut frames) =
-            (0, 0, 0, 0, 0, 0, 0);
-        let (mut mt, mut ml, mut objects, mut dist_sum) = (0, 0, 0, 0.0);
-        let mut hyps = 0usize;
-        let (mut idtp, mut idfp, mut idfn) = (0, 0, 0);
+        let mut t = MotTotals::default();
         let mut by_class: BTreeMap<&str, Vec<MatchRecord>> = BTreeMap::new();
         for ego_frames in self.tracking.per_ego.values() {
             let tf: Vec<TrackFrame> = ego_frames.iter().map(|f| f.frame.clone()).collect();
             let Ok(r) = clear_mot(&tf, &params) else { continue };
-            if let Ok(id) = identity_metrics(&tf, params.gate_m) {
-                idtp += id.idtp;
-                idfp += id.idfp;
-                idfn += id.idfn;
-            }
-            gt += r.num_gt;
-            matches += r.num_matches;
-            fp += r.num_false_positives;
-            fn_ += r.num_misses;
-            sw += r.num_switches;
-            frag += r.num_fragmentations;
-            frames += r.num_frames;
-            mt += r.mostly_tracked;
-            ml += r.mostly_lost;
-            objects += r.num_objects;
-            dist_sum += r.matches.iter().map(|p| p.distance_m).sum::<f64>();
-            hyps += tf.iter().map(|f| f.hypotheses.len()).sum::<usize>();
+            t.add(&r, identity_metrics(&tf, params.gate_m).ok().as_ref());
+            t.hyps += tf.iter().map(|f| f.hypotheses.len()).sum::<usize>();
             let ego_at: BTreeMap<u32, Pose2> =
                 ego_frames.iter().map(|f| (f.frame.frame, f.ego_world)).collect();
             for p in &r.matches {
@@ -159,35 +141,7 @@ impl Sim<'_> {
                 by_class.entry(distance_class(d)).or_default().push(*p);
             }
         }
-        let mota = (gt > 0).then(|| 1.0 - (fn_ + fp + sw) as f64 / gt as f64);
-        m.insert("mota", mota.unwrap_or(f64::NAN));
-        let motp = (matches > 0).then(|| dist_sum / matches as f64);
-        m.insert("motp_m", motp.unwrap_or(f64::NAN));
-        for (name, v) in [
-            ("mot_frames", frames),
-            ("mot_gt", gt),
-            ("mot_matches", matches),
-            ("mot_false_positives", fp),
-            ("mot_misses", fn_),
-            ("mot_switches", sw),
-            ("mot_fragmentations", frag),
-            ("mot_objects", objects),
-            ("mot_mostly_tracked", mt),
-            ("mot_mostly_lost", ml),
-        ] {
-            m.insert(name, v as i64);
-        }
-        // IDF1 from the summed identity counts: 2 IDTP / (2 IDTP + IDFP + IDFN).
-        let id_den = 2 * idtp + idfp + idfn;
-        m.insert("idf1", if id_den > 0 { 2.0 * idtp as f64 / id_den as f64 } else { f64::NAN });
-        let ratio =
-            |a: usize, b: usize| if a + b > 0 { a as f64 / (a + b) as f64 } else { f64::NAN };
-        m.insert("idp", ratio(idtp, idfp));
-        m.insert("idr", ratio(idtp, idfn));
-        for (name, v) in [("mot_idtp", idtp), ("mot_idfp", idfp), ("mot_idfn", idfn)] {
-            m.insert(name, v as i64);
-        }
-        m.insert("mot_tracks_per_frame", hyps as f64 / frames.max(1) as f64);
+        t.insert_into(m);
         for class in ["near", "mid", "far"] {
             let r = by_class.get(class).and_then(|v| pooled_rmse(v));
             let q = |f: fn(&slammot_reports::metrics::tracking::RmseComponents) -> f64| {
@@ -287,6 +241,78 @@ impl Sim<'_> {
             super::files::write_file_at(&p, &text)?;
         }
         Ok(())
+    }
+}
+
+/// CLEAR-MOT and identity counts summed over the tracking egos.
+#[derive(Default)]
+struct MotTotals {
+    gt: usize,
+    matches: usize,
+    fp: usize,
+    misses: usize,
+    switches: usize,
+    fragmentations: usize,
+    frames: usize,
+    objects: usize,
+    mostly_tracked: usize,
+    mostly_lost: usize,
+    hyps: usize,
+    dist_sum_m: f64,
+    idtp: usize,
+    idfp: usize,
+    idfn: usize,
+}
+
+impl MotTotals {
+    fn add(&mut self, r: &ClearMotResult, id: Option<&IdentityResult>) {
+        self.gt += r.num_gt;
+        self.matches += r.num_matches;
+        self.fp += r.num_false_positives;
+        self.misses += r.num_misses;
+        self.switches += r.num_switches;
+        self.fragmentations += r.num_fragmentations;
+        self.frames += r.num_frames;
+        self.objects += r.num_objects;
+        self.mostly_tracked += r.mostly_tracked;
+        self.mostly_lost += r.mostly_lost;
+        self.dist_sum_m += r.matches.iter().map(|p| p.distance_m).sum::<f64>();
+        if let Some(id) = id {
+            self.idtp += id.idtp;
+            self.idfp += id.idfp;
+            self.idfn += id.idfn;
+        }
+    }
+
+    /// `mota`, `motp_m`, `idf1`, `idp`, `idr`, the `mot_*` counts, `mot_tracks_per_frame`.
+    fn insert_into(&self, m: &mut crate::sweep::Metrics) {
+        let ratio = |a: f64, b: usize| if b > 0 { a / b as f64 } else { f64::NAN };
+        let errors = self.misses + self.fp + self.switches;
+        m.insert("mota", if self.gt > 0 { 1.0 - ratio(errors as f64, self.gt) } else { f64::NAN });
+        m.insert("motp_m", ratio(self.dist_sum_m, self.matches));
+        // IDF1 from the summed identity counts: 2 IDTP / (2 IDTP + IDFP + IDFN).
+        let idtp = self.idtp as f64;
+        m.insert("idf1", ratio(2.0 * idtp, 2 * self.idtp + self.idfp + self.idfn));
+        m.insert("idp", ratio(idtp, self.idtp + self.idfp));
+        m.insert("idr", ratio(idtp, self.idtp + self.idfn));
+        for (name, v) in [
+            ("mot_frames", self.frames),
+            ("mot_gt", self.gt),
+            ("mot_matches", self.matches),
+            ("mot_false_positives", self.fp),
+            ("mot_misses", self.misses),
+            ("mot_switches", self.switches),
+            ("mot_fragmentations", self.fragmentations),
+            ("mot_objects", self.objects),
+            ("mot_mostly_tracked", self.mostly_tracked),
+            ("mot_mostly_lost", self.mostly_lost),
+            ("mot_idtp", self.idtp),
+            ("mot_idfp", self.idfp),
+            ("mot_idfn", self.idfn),
+        ] {
+            m.insert(name, v as i64);
+        }
+        m.insert("mot_tracks_per_frame", self.hyps as f64 / self.frames.max(1) as f64);
     }
 }
 
