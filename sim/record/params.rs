@@ -9,9 +9,11 @@ pub struct RecordParams {
     /// Target uncompressed size of an MCAP chunk [bytes]; chunks are indexed for seeking.
     pub chunk_size_bytes: u64,
     /// Grid the recorded point positions are rounded to [m] (0: exact `f32`). The default,
-    /// 2^-7 m (7.8 mm, at most 3.9 mm off), adds 0.6 % to the spread of the default 2 cm range
-    /// noise and makes the compressed clouds about 2.4 times smaller (noisy exact `f32`
-    /// positions hardly compress).
+    /// 2^-6 m (15.6 mm, at most 7.8 mm off, 4.5 mm RMS), adds 2.5 % to the spread of the
+    /// default 2 cm range noise and makes the compressed clouds about 2.3 times smaller than
+    /// exact `f32` positions (noisy exact values hardly compress; 2^-7 m gives 2.0 times,
+    /// measured on the first 4 s of the bundled intersection). The recording is for watching;
+    /// the algorithms and the scan exports use the exact points.
     pub point_grid_m: f64,
     /// Step the recorded intensities are rounded to (0: exact).
     pub intensity_step: f64,
@@ -38,7 +40,7 @@ impl Default for RecordParams {
     fn default() -> Self {
         RecordParams {
             chunk_size_bytes: 1024 * 1024,
-            point_grid_m: 1.0 / 128.0,
+            point_grid_m: 1.0 / 64.0,
             intensity_step: 1.0 / 256.0,
             lane_thickness_m: 0.15,
             link_thickness_m: 0.2,

@@ -77,22 +77,24 @@ fn to_raw(table: toml::Table) -> Result<RawScenario, String> {
     toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| explain_serde(e.message()))
 }
 
-/// Applies the overrides one at a time (so that an error names the override), then all.
+/// Applies the overrides in order, checking the scenario after each (so that an error names the
+/// first override that breaks it). A later override sees the earlier ones: an axis may index
+/// into an array that a series' fixed override set (`blackouts_s = [[0.0, 1.0]]`, then
+/// `blackouts_s[0][1]`).
 pub fn apply_all(
     src: &str,
     overrides: &[(String, toml::Value)],
 ) -> Result<RawScenario, (String, String)> {
-    let base: toml::Table = toml::from_str(src).map_err(|e| (String::new(), e.to_string()))?;
-    let mut all = base.clone();
+    let mut all: toml::Table = toml::from_str(src).map_err(|e| (String::new(), e.to_string()))?;
     for (path, value) in overrides {
         let steps = parse_path(path).map_err(|m| (path.clone(), m))?;
-        let mut one = base.clone();
-        set(&mut one, &steps, value.clone()).map_err(|m| (path.clone(), m))?;
-        to_raw(one).map_err(|m| (path.clone(), m))?;
         set(&mut all, &steps, value.clone()).map_err(|m| (path.clone(), m))?;
+        to_raw(all.clone()).map_err(|m| (path.clone(), m))?;
     }
-    let joined: Vec<&str> = overrides.iter().map(|(p, _)| p.as_str()).collect();
-    to_raw(all).map_err(|m| (joined.join(", "), m))
+    to_raw(all).map_err(|m| {
+        let joined: Vec<&str> = overrides.iter().map(|(p, _)| p.as_str()).collect();
+        (joined.join(", "), m)
+    })
 }
 
 /// Rewords a serde message: unknown keys list the valid ones, wrong types say what is expected.
@@ -128,5 +130,41 @@ mod tests {
         assert!(set(&mut t, &parse_path("a.b[7].c").expect("path"), 1.into()).is_err());
         assert!(parse_path("a..b").is_err());
         assert!(parse_path("a[x]").is_err());
+    }
+
+    fn golden() -> String {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/golden_sweep.toml");
+        std::fs::read_to_string(path).expect("golden scenario")
+    }
+
+    /// An override may index into an array that an earlier override set.
+    #[test]
+    fn later_overrides_see_earlier_ones() {
+        let arr = |v: Vec<toml::Value>| toml::Value::Array(v);
+        let window = arr(vec![arr(vec![0.0.into(), 1.0.into()])]);
+        let ov = vec![
+            ("channel.faults.blackouts_s".to_string(), window),
+            ("channel.faults.blackouts_s[0][1]".to_string(), 4.5.into()),
+        ];
+        let raw = apply_all(&golden(), &ov).unwrap_or_else(|(k, m)| panic!("{k}: {m}"));
+        let end = raw.channel["faults"]["blackouts_s"][0][1].as_float();
+        assert_eq!(end, Some(4.5), "{:?}", raw.channel);
+        // Alone, the indexed override has nothing to index: its own path is named.
+        let (key, msg) = apply_all(&golden(), &ov[1..]).expect_err("no array to index");
+        assert_eq!(key, "channel.faults.blackouts_s[0][1]");
+        assert!(msg.contains("cannot index [0]"), "{msg}");
+    }
+
+    /// The error names the first override that breaks the scenario.
+    #[test]
+    fn the_first_breaking_override_is_named() {
+        let ov = vec![
+            ("sensors.lidar.range_m".to_string(), 80.0.into()),
+            ("sensors.lidar.bogus_key".to_string(), 1.into()),
+            ("channel.model".to_string(), "ideal".into()),
+        ];
+        let (key, msg) = apply_all(&golden(), &ov).expect_err("unknown key");
+        assert_eq!(key, "sensors.lidar.bogus_key");
+        assert!(msg.contains("unknown key 'bogus_key'"), "{msg}");
     }
 }
