@@ -1,0 +1,97 @@
+//! Faults degrade gracefully (`scenarios/faults.toml`: the intersection with `ce` on 802.11p):
+//! under burst loss, a blackout, a dropout of the ego's radio and bit corruption the ego's AP
+//! falls back towards what it detects alone and not below it, and where the fault takes every
+//! message the run is the single-vehicle run, to the bit.
+//!
+//! Runs are shortened to 3 s, seed 1.
+
+use slammot::sweep::Metrics;
+use toml::Value;
+
+mod common;
+use common::{bundled, must, num, run_metrics};
+
+const DURATION_S: f64 = 3.0;
+const SEED: u64 = 1;
+/// How far below the single-vehicle AP@0.5 a faulty run may fall: a partial delivery may fuse
+/// stale or partial maps, which costs a little, never what cooperation is for.
+const BELOW_ALONE_TOL: f64 = 0.02;
+
+fn run(ov: &[(&str, Value)]) -> Metrics {
+    run_metrics(&bundled("faults.toml"), DURATION_S, ov, SEED)
+}
+
+fn window(start_s: f64, end_s: f64) -> Value {
+    Value::Array(vec![Value::Array(vec![start_s.into(), end_s.into()])])
+}
+
+fn dropout(node: i64, end_s: f64) -> Value {
+    let mut t = toml::Table::new();
+    t.insert("node".into(), node.into());
+    t.insert("start_s".into(), 0.0.into());
+    t.insert("end_s".into(), end_s.into());
+    Value::Array(vec![Value::Table(t)])
+}
+
+fn alone() -> Metrics {
+    run(&[("perception.policy", "none".into())])
+}
+
+/// The faults that take every message of the run: the ego's AP is its own.
+#[test]
+fn faults_that_take_every_message_leave_the_single_vehicle_run() {
+    let alone_ap = must(&alone(), "ap_50", SEED);
+    let clean = run(&[]);
+    assert!(
+        must(&clean, "ap_50", SEED) > alone_ap,
+        "cooperation must help on the clean channel: {} vs {alone_ap}",
+        must(&clean, "ap_50", SEED)
+    );
+    let total: [(&str, Value); 3] = [
+        ("channel.faults.blackouts_s", window(0.0, DURATION_S + 1.0)),
+        ("channel.faults.node_dropouts", dropout(0, DURATION_S + 1.0)),
+        ("channel.faults.corruption_probability", 1.0.into()),
+    ];
+    for (key, value) in total {
+        let m = run(&[(key, value)]);
+        let received = num(&m, "features_messages_received").unwrap_or(0.0);
+        assert_eq!(received, 0.0, "{key}: feature messages decoded");
+        assert_eq!(must(&m, "ap_50", SEED), alone_ap, "{key}: AP differs from the ego alone");
+        assert_eq!(must(&m, "fused_neighbours_per_frame", SEED), 0.0, "{key}: fused");
+    }
+}
+
+/// As a fault grows, AP@0.5 moves from the clean run's towards the ego's own, never below it.
+#[test]
+fn ap_falls_back_towards_the_single_vehicle_value() {
+    let alone_ap = must(&alone(), "ap_50", SEED);
+    let clean_ap = must(&run(&[]), "ap_50", SEED);
+    let burst = |p: f64| -> Vec<(&'static str, Value)> {
+        vec![
+            ("channel.faults.burst_loss.p_bad_to_good", 0.1.into()),
+            ("channel.faults.burst_loss.p_good_to_bad", p.into()),
+        ]
+    };
+    let cases: Vec<(String, Vec<(&'static str, Value)>)> = vec![
+        ("burst 0.05".into(), burst(0.05)),
+        ("burst 1.0".into(), burst(1.0)),
+        ("blackout 1.5 s".into(), vec![("channel.faults.blackouts_s", window(0.0, 1.5))]),
+        ("ego dropout 1.5 s".into(), vec![("channel.faults.node_dropouts", dropout(0, 1.5))]),
+        ("corruption 0.5".into(), vec![("channel.faults.corruption_probability", 0.5.into())]),
+    ];
+    for (name, ov) in cases {
+        let m = run(&ov);
+        let ap = must(&m, "ap_50", SEED);
+        assert!(
+            ap >= alone_ap - BELOW_ALONE_TOL,
+            "{name}: AP@0.5 {ap} below the ego alone {alone_ap} (clean {clean_ap})"
+        );
+        assert!(ap <= clean_ap + BELOW_ALONE_TOL, "{name}: AP@0.5 {ap} above clean {clean_ap}");
+        // The fault is in force: some message of the handshake or its payload is lost (a kind
+        // that was never offered has no ratio).
+        let kinds = ["perception_request", "perception_reply", "features"];
+        let ratios: Vec<f64> =
+            kinds.iter().filter_map(|k| num(&m, &format!("{k}_delivery_ratio"))).collect();
+        assert!(ratios.iter().any(|r| *r < 1.0), "{name}: every message delivered ({ratios:?})");
+    }
+}
