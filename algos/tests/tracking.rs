@@ -1,6 +1,7 @@
 //! The trackers on synthetic scenes (seeded noise): a turning target's yaw rate, two crossing
 //! targets keeping their ids, an object seen only at non-keyframes, clutter, the ego pose with a
-//! drifting odometry and indirect poses, determinism, malformed input, the registry.
+//! drifting odometry and indirect poses, determinism, malformed input, the registry, the
+//! tracker against its reference implementation.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -8,8 +9,8 @@ use rand_distr::{Distribution, Normal};
 use slammot_algos::geometry::lie::Covariance;
 use slammot_algos::geometry::{wrap_angle, Pose2};
 use slammot_algos::tracking::{
-    JointGraphParams, KalmanParams, ObjectDetection, Track, Tracker, TrackerConfig, TrackerFrame,
-    TrackerOutput,
+    JointGraphParams, JointGraphTracker, KalmanParams, ObjectDetection, Track, Tracker,
+    TrackerConfig, TrackerFrame, TrackerOutput,
 };
 
 const FRAME_NS: u64 = 100_000_000;
@@ -343,6 +344,97 @@ fn trackers_are_deterministic() {
         assert_eq!(a, b, "{}", config.name());
         assert!(a.last().is_some_and(|o| o.tracks.len() == 2), "{}: {:?}", config.name(), a.last());
     }
+}
+
+/// A cluttered crowd (8 targets, two pairs crossing, 15 uniform clutter boxes a frame within
+/// 30 m, 60 frames so the window slides): the tracker (pruned mixtures, block assembly of the
+/// normal equations) gives the reference implementation's output (every component evaluated,
+/// scalar triplets) at every frame: the same tracks, ids, hits and solve counts, every float
+/// within 1e-9; with and without exclusivity and heading ambiguity. The fixture does track
+/// (confirmed tracks in most frames).
+#[test]
+fn fast_solver_gives_the_reference_output() {
+    let targets = vec![
+        TURNING,
+        Target { start: Pose2::new(10.0, -4.0, 0.15), speed_mps: 10.0, yaw_rate_radps: 0.0 },
+        Target { start: Pose2::new(10.0, 4.0, -0.15), speed_mps: 10.0, yaw_rate_radps: 0.0 },
+        Target { start: Pose2::new(30.0, -6.0, 2.5), speed_mps: 7.0, yaw_rate_radps: -0.1 },
+        Target { start: Pose2::new(5.0, 12.0, 0.0), speed_mps: 6.0, yaw_rate_radps: 0.0 },
+        Target { start: Pose2::new(40.0, 10.0, -2.0), speed_mps: 8.0, yaw_rate_radps: 0.05 },
+        Target { start: Pose2::new(20.0, -15.0, 1.2), speed_mps: 5.0, yaw_rate_radps: 0.0 },
+        Target { start: Pose2::new(24.0, -11.0, 1.2), speed_mps: 5.5, yaw_rate_radps: 0.0 },
+    ];
+    let scene = Scene::new(60, targets, 21);
+    let mut frames = scene.frames(|k, i| (k + i) % 7 != 0);
+    let mut rng = ChaCha8Rng::seed_from_u64(22);
+    for f in &mut frames {
+        for _ in 0..15 {
+            f.detections.push(clutter(rng.gen_range(-30.0..30.0), rng.gen_range(-30.0..30.0)));
+        }
+    }
+    for (exclusive_association, detection_heading_ambiguous) in
+        [(true, true), (false, true), (true, false)]
+    {
+        let params = JointGraphParams {
+            exclusive_association,
+            detection_heading_ambiguous,
+            ..Default::default()
+        };
+        let fast = run(&mut JointGraphTracker::new(params.clone()), &frames);
+        let reference = run(&mut JointGraphTracker::new(params).with_reference_solver(), &frames);
+        for (k, (a, b)) in fast.iter().zip(&reference).enumerate() {
+            let d = max_difference(a, b);
+            assert!(
+                d.is_some_and(|d| d <= 1e-9),
+                "exclusive {exclusive_association} frame {k}: {d:?}\n{a:?}\n{b:?}"
+            );
+        }
+        let tracking = fast.iter().filter(|o| !o.tracks.is_empty()).count();
+        assert!(tracking > 45, "exclusive {exclusive_association}: {tracking} frames");
+    }
+}
+
+/// The largest difference between two outputs' floats (poses, velocities, sizes, solve cost
+/// relative to its size), or `None` when their structure differs (stamps, track ids and hits,
+/// iterations, variables, factors).
+fn max_difference(a: &TrackerOutput, b: &TrackerOutput) -> Option<f64> {
+    let same = a.stamp_ns == b.stamp_ns
+        && a.tracks.len() == b.tracks.len()
+        && a.tracks.iter().zip(&b.tracks).all(|(s, t)| s.id == t.id && s.hits == t.hits)
+        && match (&a.solve, &b.solve) {
+            (Some(s), Some(t)) => {
+                (s.iterations, s.variables, s.factors) == (t.iterations, t.variables, t.factors)
+            }
+            (None, None) => true,
+            _ => false,
+        };
+    if !same {
+        return None;
+    }
+    let pose = |p: &Pose2, q: &Pose2| {
+        (p.x_m - q.x_m)
+            .abs()
+            .max((p.y_m - q.y_m).abs())
+            .max(wrap_angle(p.yaw_rad - q.yaw_rad).abs())
+    };
+    let mut d = pose(&a.ego_pose, &b.ego_pose);
+    for (s, t) in a.tracks.iter().zip(&b.tracks) {
+        for (x, y) in [
+            (s.x_m, t.x_m),
+            (s.y_m, t.y_m),
+            (wrap_angle(s.yaw_rad - t.yaw_rad), 0.0),
+            (s.speed_mps, t.speed_mps),
+            (s.yaw_rate_radps, t.yaw_rate_radps),
+            (s.length_m, t.length_m),
+            (s.width_m, t.width_m),
+        ] {
+            d = d.max((x - y).abs());
+        }
+    }
+    if let (Some(s), Some(t)) = (&a.solve, &b.solve) {
+        d = d.max((s.cost - t.cost).abs() / s.cost.abs().max(1.0));
+    }
+    Some(d)
 }
 
 /// NaN and degenerate detections are dropped, empty frames are fine, frames with a stamp not

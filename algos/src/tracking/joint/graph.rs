@@ -47,6 +47,22 @@ pub(crate) enum JointFactor {
     },
 }
 
+impl JointFactor {
+    /// The variables of the factor, in the order of its Jacobian blocks.
+    pub fn variables(&self) -> Vec<Var> {
+        match *self {
+            JointFactor::EgoPrior { ego, .. } | JointFactor::InterVehicle { ego, .. } => {
+                vec![Var::Ego(ego)]
+            }
+            JointFactor::Odometry { from, to, .. } => vec![Var::Ego(from), Var::Ego(to)],
+            JointFactor::ObjectPrior { object, .. } => vec![Var::Object(object)],
+            JointFactor::Motion { from, to, .. } | JointFactor::Velocity { from, to, .. } => {
+                vec![Var::Object(from), Var::Object(to)]
+            }
+        }
+    }
+}
+
 /// A variable of the graph.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Var {

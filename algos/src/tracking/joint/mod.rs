@@ -34,7 +34,8 @@
 //!   its frame's detections or the null component, one detection per state of a frame.
 //!
 //! Files: [`state`] (the object state, CTRV), [`factors`] (eqs. 5-7 and the object prior),
-//! `mixture`, `graph` (variables and linearisation), `solver`, [`params`],
+//! `mixture`, `graph` (variables and linearisation), `solver`, `normal` (the normal equations'
+//! block pattern), [`params`],
 //! `tracker` (the per-frame recipe and the track management), `g2o` (the window as a g2o file:
 //! ego keyframes oldest first, then object states by track id then time; see
 //! [`Tracker::write_g2o`](crate::tracking::Tracker::write_g2o)).
@@ -43,6 +44,7 @@ pub mod factors;
 mod g2o;
 mod graph;
 mod mixture;
+mod normal;
 pub mod params;
 mod solver;
 pub mod state;

@@ -6,14 +6,18 @@
 //!  linearise every factor at X, the mixtures choosing their components there -> H, g, cost(X)
 //!  loop: solve (H + lambda I) d = -g  (faer sparse Cholesky, AMD ordering; the pattern holds
 //!        every perception factor a mixture could choose, so one symbolic factorisation
-//!        serves the whole solve)
+//!        serves the whole solve; `normal`: H assembled block by block into that pattern)
 //!        X' = X (+) d;  cost(X') with the mixtures re-chosen at X'
 //!        cost(X') <= cost(X): accept, lambda /= factor, next iteration
 //!        else:                lambda *= factor, retry (until lambda > lambda_max: stop)
 //!  stop when the decrease is below the relative or absolute tolerance
 //! ```
+//!
+//! [`Assembly::Triplets`] builds `H` from scalar triplets at every damping instead (a sort of
+//! every entry each time): the reference of the tests and the benchmark.
 
 use super::graph::{JointGraph, Linearized, Var};
+use super::normal::{NormalEquations, NormalPattern};
 use crate::slam::backend::LmParams;
 use faer::linalg::solvers::SolveCore;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
@@ -25,6 +29,36 @@ use faer::{Conj, Mat, Side};
 pub(crate) struct SolveReport {
     pub iterations: usize,
     pub final_cost: f64,
+}
+
+/// How the normal equations are built.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Assembly {
+    /// Into the window's block pattern, made once per solve ([`NormalPattern`]).
+    Blocks,
+    /// From scalar triplets at every damping (the reference).
+    Triplets,
+}
+
+/// The normal equations of one linearisation.
+enum Equations<'a> {
+    Blocks(&'a NormalPattern, NormalEquations),
+    Triplets(Vec<Triplet<usize, usize, f64>>, Vec<f64>),
+}
+
+impl Equations<'_> {
+    /// The step at damping `lambda` (`symbolic`: the triplets' factorisation, made once).
+    fn damped_step(
+        &self,
+        dim: usize,
+        lambda: f64,
+        symbolic: &mut Option<SymbolicLlt<usize>>,
+    ) -> Option<Vec<f64>> {
+        match self {
+            Equations::Blocks(pattern, eq) => pattern.damped_step(eq, lambda),
+            Equations::Triplets(t, g) => damped_step(dim, t, g, lambda, symbolic),
+        }
+    }
 }
 
 /// The normal equations in scalar triplets (lower triangle) and the gradient.
@@ -103,7 +137,12 @@ fn damped_step(
 
 /// Levenberg-Marquardt from the graph's current estimate; `lambda` carries the damping from one
 /// solve to the next (the warm start).
-pub(crate) fn solve(graph: &mut JointGraph, params: &LmParams, lambda: &mut f64) -> SolveReport {
+pub(crate) fn solve(
+    graph: &mut JointGraph,
+    params: &LmParams,
+    lambda: &mut f64,
+    assembly: Assembly,
+) -> SolveReport {
     let dim = graph.dimension();
     let mut report =
         SolveReport { iterations: 0, final_cost: graph.cost_at(&graph.ego, &graph.objects) };
@@ -112,12 +151,28 @@ pub(crate) fn solve(graph: &mut JointGraph, params: &LmParams, lambda: &mut f64)
     }
     *lambda = lambda.max(params.lambda_initial);
     // The pattern is the same at every iteration (see `assemble`): one symbolic factorisation.
+    let pattern = match assembly {
+        Assembly::Blocks => match NormalPattern::new(graph) {
+            Some(p) => Some(p),
+            None => {
+                *lambda = params.lambda_max;
+                return report;
+            }
+        },
+        Assembly::Triplets => None,
+    };
     let mut symbolic = None;
     'outer: while report.iterations < params.max_iterations {
         let (lins, cost) = graph.linearize();
-        let (triplets, gradient) = assemble(graph, &lins);
+        let equations = match &pattern {
+            Some(p) => Equations::Blocks(p, p.assemble(graph, &lins)),
+            None => {
+                let (triplets, gradient) = assemble(graph, &lins);
+                Equations::Triplets(triplets, gradient)
+            }
+        };
         while *lambda <= params.lambda_max {
-            if let Some(d) = damped_step(dim, &triplets, &gradient, *lambda, &mut symbolic) {
+            if let Some(d) = equations.damped_step(dim, *lambda, &mut symbolic) {
                 let (ego, objects) = graph.retract(&d);
                 let candidate = graph.cost_at(&ego, &objects);
                 if candidate.is_finite() && candidate <= cost {

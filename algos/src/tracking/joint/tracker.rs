@@ -20,7 +20,7 @@
 use super::factors::{CtrvMotionFactor, ObjectPriorFactor, StateInformation, VelocityFactor};
 use super::graph::{JointFactor, JointGraph};
 use super::mixture::PerceptionGroup;
-use super::solver::solve;
+use super::solver::{solve, Assembly};
 use super::state::ObjectState;
 use super::JointGraphParams;
 use crate::geometry::Pose2;
@@ -88,6 +88,8 @@ pub struct JointGraphTracker {
     next_keyframe: u64,
     lambda: f64,
     last: Option<TrackerOutput>,
+    /// The fast implementation (pruned mixtures, block assembly); `false`: the reference.
+    fast: bool,
 }
 
 fn diagonal3(a: f64, b: f64, c: f64) -> Information {
@@ -112,7 +114,18 @@ impl JointGraphTracker {
             next_frame: 0,
             next_keyframe: 0,
             last: None,
+            fast: true,
         }
+    }
+
+    /// The tracker on the reference implementation: every mixture component evaluated at every
+    /// selection (no pruning, `mixture`) and the normal equations from scalar triplets at every
+    /// damping (`solver`). The tests and the benchmark compare the two: the same output up to
+    /// rounding.
+    #[doc(hidden)]
+    pub fn with_reference_solver(mut self) -> Self {
+        self.fast = false;
+        self
     }
 
     pub fn params(&self) -> &JointGraphParams {
@@ -361,6 +374,7 @@ impl JointGraphTracker {
                 null_cost: 0.5 * p.null_gate_sigma * p.null_gate_sigma,
                 exclusive: p.exclusive_association,
                 heading_ambiguous: p.detection_heading_ambiguous,
+                prune: self.fast,
             });
         }
         (g, owner)
@@ -506,7 +520,8 @@ impl Tracker for JointGraphTracker {
         self.frames.push_back(slot.clone());
         self.slide();
         let (mut graph, owner) = self.build_graph();
-        let report = solve(&mut graph, &self.params.lm, &mut self.lambda);
+        let assembly = if self.fast { Assembly::Blocks } else { Assembly::Triplets };
+        let report = solve(&mut graph, &self.params.lm, &mut self.lambda, assembly);
         let finite =
             graph.ego.iter().all(|x| [x.x_m, x.y_m, x.yaw_rad].iter().all(|v| v.is_finite()))
                 && graph.objects.iter().all(ObjectState::is_finite);
