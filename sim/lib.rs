@@ -25,6 +25,7 @@
 pub mod config;
 pub use slammot_kernel as kernel;
 pub mod local;
+pub mod opv2v;
 pub mod protocol;
 pub mod provenance;
 pub mod record;

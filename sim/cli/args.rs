@@ -86,6 +86,10 @@ pub struct RunArgs {
     /// Write an MCAP recording (Foxglove SDK: protobuf schemas, zstd chunks).
     #[arg(long)]
     pub record: Option<PathBuf>,
+    /// Write the run as an OPV2V-format scene: DIR/<scene>/<cav id>/%06d.pcd and .yaml
+    /// (docs/opv2v.md).
+    #[arg(long, value_name = "DIR")]
+    pub export_opv2v: Option<PathBuf>,
     /// Serve the recording's topics live over the Foxglove WebSocket protocol on localhost.
     #[arg(long)]
     pub live: bool,

@@ -14,6 +14,7 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         seed: a.seed,
         out_dir: a.out.clone(),
         record: a.record.clone(),
+        export_opv2v: a.export_opv2v.clone(),
         live: a.live.then(|| LiveOptions {
             port: a.live_port,
             pace: a.live_pace,
@@ -28,7 +29,8 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         scn.scenario.name, first.seed, first.events, first.event_digest
     );
     if a.check_determinism {
-        let again = RunOptions { out_dir: None, record: None, live: None, ..opts };
+        let again =
+            RunOptions { out_dir: None, record: None, export_opv2v: None, live: None, ..opts };
         let second = run_scenario(&scn, &again).map_err(|e| CliError::failed(e.to_string()))?;
         if second.event_digest == first.event_digest {
             println!(

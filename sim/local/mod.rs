@@ -90,6 +90,10 @@ impl LocalProducts {
             .cav_ids()
             .into_iter()
             .map(|v| {
+                // A recorded scene's sweeps carry whatever attitude the recording had.
+                if world.recorded_sweeps(v).is_some() {
+                    return None;
+                }
                 let (mut road, mut mount) = (
                     streams.stream(v as u64, "drift.road"),
                     streams.stream(v as u64, "drift.mount"),

@@ -10,10 +10,34 @@ use super::sinks::FrameEvent;
 use crate::kernel::SimTime;
 use crate::protocol::Envelope;
 use crate::vehicle::{DetectionEstimate, Estimate, StackOutput};
-use slammot_algos::{OrientedBox, Pose2};
+use crate::world::scene::DynamicBox;
+use slammot_algos::{Box3, OrientedBox, Pose2};
 
 /// Ground-truth ids of parked cars start here (moving vehicles use their index).
 pub const PARKED_ID_BASE: u32 = 1_000_000;
+
+/// The parked cars of a scenario as boxes with their ground-truth ids.
+pub(super) fn parked_boxes(scn: &crate::scenario::Scenario) -> Vec<DynamicBox> {
+    let w = &scn.world;
+    let parked = w.parked_cars.iter().enumerate();
+    parked
+        .map(|(i, p)| DynamicBox {
+            vehicle_id: PARKED_ID_BASE + i as u32,
+            box3: Box3 { bev: parked_box(p), z_min_m: w.ground_z_m, height_m: p.height_m },
+            reflectivity: p.reflectivity,
+        })
+        .collect()
+}
+
+fn parked_box(p: &crate::scenario::ParkedCarSpec) -> OrientedBox {
+    OrientedBox::new(
+        p.position[0],
+        p.position[1],
+        p.heading_deg.to_radians(),
+        p.length_m,
+        p.width_m,
+    )
+}
 
 impl Sim<'_> {
     /// Sends the messages of `out` from CAV `cav`, schedules its timers (in their order), and
@@ -72,16 +96,8 @@ impl Sim<'_> {
     ) -> Vec<(u32, OrientedBox)> {
         let ego_vehicle = self.cavs[cav].vehicle;
         let grid = self.stacks[cav].detection_area();
-        let parked = self.scn.world.parked_cars.iter().enumerate().map(|(i, p)| {
-            let b = OrientedBox::new(
-                p.position[0],
-                p.position[1],
-                p.heading_deg.to_radians(),
-                p.length_m,
-                p.width_m,
-            );
-            (PARKED_ID_BASE + i as u32, b)
-        });
+        let parked = (self.scn.world.parked_cars.iter().enumerate())
+            .map(|(i, p)| (PARKED_ID_BASE + i as u32, parked_box(p)));
         (0..self.world.vehicles().len())
             .filter(|&v| v != ego_vehicle)
             .filter_map(|v| self.world.box_at(v, t).map(|b| (v as u32, b)))

@@ -35,6 +35,8 @@ pub struct RunOptions {
     pub out_dir: Option<PathBuf>,
     /// MCAP recording to write.
     pub record: Option<PathBuf>,
+    /// Write the run as an OPV2V-format scene into this folder (`crate::opv2v`).
+    pub export_opv2v: Option<PathBuf>,
     /// Serve the recorder's topics live over the Foxglove WebSocket protocol.
     pub live: Option<crate::record::LiveOptions>,
     /// Keep every event record (for naming the first difference between two runs).
@@ -50,6 +52,7 @@ impl std::fmt::Debug for RunOptions {
             .field("out_dir", &self.out_dir)
             .field("record", &self.record)
             .field("live", &self.live)
+            .field("export_opv2v", &self.export_opv2v)
             .field("keep_event_records", &self.keep_event_records)
             .field("progress", &self.progress.is_some())
             .finish()
@@ -250,6 +253,11 @@ impl<'a> Sim<'a> {
         if let Some(dir) = opts.out_dir.as_ref().filter(|_| scn.output.kitti_scans) {
             sinks.push(Box::new(KittiScans::new(dir.join("kitti"))));
         }
+        if let Some(dir) = &opts.export_opv2v {
+            let parked = super::dispatch::parked_boxes(scn);
+            let export = crate::opv2v::Opv2vExport::new(dir, &scn.scenario.name, frame_ns, parked)?;
+            sinks.push(Box::new(export));
+        }
         let first_ego = stacks.iter().position(|s| s.is_ego());
         if let (Some(dir), Some(ego)) =
             (opts.out_dir.as_ref().filter(|_| scn.output.run_plots), first_ego)
@@ -299,7 +307,11 @@ impl<'a> Sim<'a> {
         for (cav, c) in self.cavs.iter().enumerate() {
             let mut phase_rng = streams.stream(c.vehicle as u64, "phase");
             let mut phase = |hz: f64| SimTime(phase_rng.gen_range(0..Self::period(hz).0.max(1)));
-            queue.schedule(phase(p.lidar.frame_rate_hz), Event::LidarSweep { cav });
+            let lidar_phase = phase(p.lidar.frame_rate_hz);
+            // A recorded scene's LiDAR fires when its first recorded sweep started.
+            let recorded = self.world.recorded_sweeps(c.vehicle).and_then(|s| s.first());
+            let lidar_phase = recorded.map_or(lidar_phase, |s| SimTime(s.start_ns));
+            queue.schedule(lidar_phase, Event::LidarSweep { cav });
             queue.schedule(phase(p.gnss.rate_hz), Event::Gnss { cav });
             queue.schedule(phase(p.odometry.rate_hz), Event::WheelOdometry { cav });
             if self.scn.messages.beacons {

@@ -5,7 +5,7 @@ use std::path::Path;
 
 /// Writes `content` to a temporary file beside `path`, then renames it: a killed run leaves
 /// whole files or none.
-pub(super) fn write_file_at(path: &Path, content: &[u8]) -> Result<(), RunError> {
+pub(crate) fn write_file_at(path: &Path, content: &[u8]) -> Result<(), RunError> {
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let tmp = path.with_file_name(format!(".{name}.tmp"));
     std::fs::write(&tmp, content)

@@ -85,17 +85,46 @@ impl Sim<'_> {
             mount_height_m: lp.mount_height_m,
         };
         let (lidar, index) = (&self.lidar, self.index);
+        let recorded = match self.world.recorded_sweeps(v) {
+            None => None,
+            Some(sweeps) => {
+                let half_ns = Self::period(lp.frame_rate_hz).0 / 2;
+                let near = sweeps.iter().find(|s| s.start_ns.abs_diff(now.0) <= half_ns);
+                // No recorded sweep in this period: the CAV's LiDAR delivers nothing.
+                let Some(near) = near else { return Ok(()) };
+                Some(near)
+            }
+        };
+        let mut load_err = None;
         let sweep = self
             .local
             .sweeps
             .get(cav, now.0, |r| {
                 let mut out = LidarSweep::default();
-                lidar.sweep_drifting(index, &sweep_ctx, now, &mut r.lidar, &mut r.drift, &mut out);
+                match recorded {
+                    Some(rec) => {
+                        match crate::opv2v::lidar::recorded_cloud(rec, lidar.pattern(), now.0) {
+                            Ok(cloud) => out.cloud = cloud,
+                            Err(e) => load_err = Some(e),
+                        }
+                    }
+                    None => lidar.sweep_drifting(
+                        index,
+                        &sweep_ctx,
+                        now,
+                        &mut r.lidar,
+                        &mut r.drift,
+                        &mut out,
+                    ),
+                }
                 out
             })
             .ok_or_else(|| {
                 RunError::Sensors(format!("sweep of CAV {cav} at {} ns out of order", now.0))
             })?;
+        if let Some(e) = load_err {
+            return Err(RunError::World(e.to_string()));
+        }
         self.sensor_log.lidar(now, cav, &sweep);
         if !self.sinks.is_empty() {
             let base = Pose3::new(start.pose, self.index.ground_z_m());
@@ -105,6 +134,8 @@ impl Sim<'_> {
                 t: now,
                 cav,
                 name: &self.cavs[cav].name,
+                vehicle: v,
+                world: self.world,
                 base,
                 mount,
                 sensor_truth: (self.local.true_sensor_frame(cav, now, lp.mount_height_m))

@@ -28,7 +28,7 @@ mod error;
 pub mod evaluation;
 mod events;
 mod exports;
-mod files;
+pub(crate) mod files;
 mod handlers;
 mod outcomes;
 mod outputs;

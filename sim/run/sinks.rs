@@ -8,7 +8,8 @@
 //!      --vehicles(t, world)----------->   |                  live WebSocket view)
 //!      --frame(ego frame, evaluated)-->   +--> KittiScans (kitti/<cav>/<n>.bin, times, GT)
 //!      --message(delivered / dropped)->   +--> BevSnapshot (plots/bev_snapshot)
-//!      --finish()------------------->
+//!      --finish()------------------->   +--> Opv2vExport (DIR/<scene>/<id>/%06d.pcd, .yaml;
+//!                                                          crate::opv2v)
 //! ```
 
 use super::error::{rec_err, RunError};
@@ -26,6 +27,9 @@ pub struct SweepEvent<'a> {
     /// CAV index and name.
     pub cav: usize,
     pub name: &'a str,
+    /// The CAV's vehicle id and the world it drives in.
+    pub vehicle: usize,
+    pub world: &'a World,
     /// The vehicle base in the world and the LiDAR on the base, at the sweep start.
     pub base: Pose3,
     pub mount: Pose3,

@@ -22,6 +22,7 @@ mod preset;
 mod problems;
 mod raw;
 mod raw_sensors;
+mod source;
 mod types;
 mod validate;
 mod validate_world;
@@ -145,7 +146,15 @@ pub fn parse_scenario_with_overrides(
 }
 
 /// The fully resolved configuration (all defaults filled, keys in schema order, pass-through
-/// tables sorted by key) as TOML text.
+/// tables sorted by key) as TOML text. With a `[source]`, the vehicles it brings are left out
+/// (they are the source's; the text reads back as it is).
 pub fn resolved_toml(scenario: &Scenario) -> String {
-    toml::to_string(scenario).unwrap_or_else(|e| format!("# cannot serialise scenario: {e}\n"))
+    let text = if scenario.source.is_some() {
+        let mut s = scenario.clone();
+        s.traffic.vehicles.clear();
+        toml::to_string(&s)
+    } else {
+        toml::to_string(scenario)
+    };
+    text.unwrap_or_else(|e| format!("# cannot serialise scenario: {e}\n"))
 }

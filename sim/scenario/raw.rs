@@ -12,6 +12,7 @@ pub struct RawScenario {
     pub scenario: RawMeta,
     pub world: RawWorld,
     pub traffic: RawTraffic,
+    pub source: RawSource,
     pub sensors: super::raw_sensors::RawSensors,
     pub channel: toml::Table,
     pub messages: toml::Table,
@@ -25,6 +26,14 @@ pub struct RawScenario {
     pub provenance: toml::Table,
     /// `preset = "..."`: one of the paper's systems (`crate::config::preset`).
     pub preset: Option<String>,
+}
+
+/// `[source]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RawSource {
+    /// A recorded OPV2V-format scene folder, relative to the scenario file.
+    pub opv2v: Option<String>,
 }
 
 /// `[scenario]`.

@@ -15,6 +15,9 @@ pub struct Scenario {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub preset: Option<crate::config::Preset>,
     pub scenario: ScenarioMeta,
+    /// `[source]`: a recorded scene in place of the simulated world and traffic.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub source: Option<SourceSpec>,
     pub world: WorldSpec,
     pub traffic: TrafficSpec,
     pub sensors: SensorParams,
@@ -37,6 +40,14 @@ pub struct Scenario {
 }
 
 /// `[scenario]`.
+/// `[source]`: where the vehicles, their poses and the LiDAR sweeps come from when they are not
+/// simulated.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SourceSpec {
+    /// A recorded OPV2V-format scene folder (`crate::opv2v`), absolute once resolved.
+    pub opv2v: String,
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ScenarioMeta {
     pub name: String,

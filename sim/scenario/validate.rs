@@ -19,12 +19,24 @@ pub fn scenario(c: &mut Checks, r: &RawScenario, file_name: &str) -> Scenario {
     let (preset, with_preset) = super::preset::apply(c, r);
     let r = &with_preset;
     let meta = meta(c, &r.scenario);
-    let world = super::validate_world::world(c, &r.world);
-    let traffic = traffic(c, &r.traffic, &world);
+    let (source, world, traffic) = match super::source::recorded(c, r, file_name) {
+        None => {
+            let world = super::validate_world::world(c, &r.world);
+            let traffic = traffic(c, &r.traffic, &world, None);
+            (None, world, traffic)
+        }
+        Some(rec) => {
+            let ground_z_m = rec.as_ref().map_or(r.world.ground_z_m, |x| x.ground_z_m);
+            let world = super::source::world_spec(c, &r.world, ground_z_m);
+            let (spec, vehicles) = rec.map_or((None, Vec::new()), |x| (Some(x.spec), x.vehicles));
+            (spec, world.clone(), traffic(c, &r.traffic, &world, Some(vehicles)))
+        }
+    };
     let s = Scenario {
         file_name: file_name.to_string(),
         preset,
         scenario: meta,
+        source,
         world,
         traffic,
         sensors: sensors(c, &r.sensors),
@@ -97,7 +109,14 @@ fn meta(c: &mut Checks, m: &RawMeta) -> ScenarioMeta {
     }
 }
 
-fn traffic(c: &mut Checks, t: &RawTraffic, world: &WorldSpec) -> TrafficSpec {
+/// `[traffic]`; `recorded`: the vehicles of a `[source]` (then `[[traffic.vehicles]]` is
+/// empty and not checked).
+fn traffic(
+    c: &mut Checks,
+    t: &RawTraffic,
+    world: &WorldSpec,
+    recorded: Option<Vec<VehicleSpec>>,
+) -> TrafficSpec {
     if !(1..=1000).contains(&t.step_ms) {
         c.fail("traffic.step_ms", format!("must be in [1, 1000], got {}", t.step_ms));
     }
@@ -140,11 +159,14 @@ fn traffic(c: &mut Checks, t: &RawTraffic, world: &WorldSpec) -> TrafficSpec {
         c.at_most(key, v, 0.0, hi, unit);
     }
     let geoms: Vec<LaneGeom> = world.lanes.iter().map(LaneGeom::new).collect();
-    let vehicles: Vec<VehicleSpec> =
-        t.vehicles.iter().enumerate().map(|(n, v)| vehicle(c, n, v, world, &geoms)).collect();
-    if t.vehicles.is_empty() {
+    let from_source = recorded.is_some();
+    let vehicles: Vec<VehicleSpec> = recorded.unwrap_or_else(|| {
+        t.vehicles.iter().enumerate().map(|(n, v)| vehicle(c, n, v, world, &geoms)).collect()
+    });
+    // A source's own problems are reported at `source.opv2v`.
+    if !from_source && t.vehicles.is_empty() {
         c.fail("traffic.vehicles", "at least one vehicle is required ([[traffic.vehicles]])");
-    } else if !vehicles.iter().any(|v| v.is_cav) {
+    } else if !from_source && !vehicles.iter().any(|v| v.is_cav) {
         c.fail("traffic.vehicles", "at least one vehicle must have is_cav = true");
     }
     for (n, v) in vehicles.iter().enumerate() {

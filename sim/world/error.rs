@@ -12,4 +12,7 @@ pub enum WorldError {
     /// The traffic step is zero or the duration is not positive.
     #[error("invalid timing: {0}")]
     BadTiming(String),
+    /// A recorded scene could not be read (names the file).
+    #[error("recorded scene: {0}")]
+    Recorded(String),
 }

@@ -19,6 +19,7 @@ mod conflict;
 mod error;
 mod gt_csv;
 pub use crate::scenario::lane;
+pub mod recorded;
 pub mod route;
 pub mod scene;
 mod statics;
@@ -27,6 +28,7 @@ mod traffic;
 pub use conflict::ZoneSide;
 pub use error::WorldError;
 pub use gt_csv::write_ground_truth_csv;
+pub use recorded::{RecordedSweep, RecordedTrack, Sample};
 
 use crate::kernel::{SimDuration, SimTime};
 use crate::scenario::{Scenario, VehicleClass};
@@ -73,13 +75,24 @@ pub struct World {
     step_ns: u64,
     duration: SimDuration,
     ground_z_m: f64,
+    /// Per vehicle: its recorded states, for a world of a recorded scene (then `tracks` and
+    /// `routes` are empty); empty for a simulated world.
+    recorded: Vec<RecordedTrack>,
+    /// Per vehicle: its recorded LiDAR sweeps (empty for vehicles without).
+    recorded_sweeps: Vec<Vec<RecordedSweep>>,
 }
+
+/// Step of [`World::step`] for a recorded world (no traffic integration) [ns].
+const RECORDED_STEP_NS: u64 = 10_000_000;
 
 impl World {
     /// Builds lanes, static scene and the whole traffic of a validated scenario; the traffic's
     /// random variation derives from the run's master `seed` (not from `scenario.seed`, which is
     /// only the default seed of a run).
     pub fn new(sc: &Scenario, seed: u64) -> Result<World, WorldError> {
+        if let Some(source) = &sc.source {
+            return crate::opv2v::import::world(sc, source);
+        }
         let step_ns = sc.traffic.step_ms.saturating_mul(1_000_000);
         let duration = SimDuration::from_secs_f64(sc.scenario.duration_s);
         if step_ns == 0 || duration == SimDuration::ZERO {
@@ -132,7 +145,41 @@ impl World {
             step_ns,
             duration,
             ground_z_m: sc.world.ground_z_m,
+            recorded: Vec::new(),
+            recorded_sweeps: Vec::new(),
         })
+    }
+
+    /// A world of recorded vehicles (an imported scene): no lanes, an empty static scene (the
+    /// flat ground), every vehicle moved by its track, CAVs with their recorded sweeps.
+    pub fn from_recorded(
+        vehicles: Vec<VehicleInfo>,
+        tracks: Vec<RecordedTrack>,
+        sweeps: Vec<Vec<RecordedSweep>>,
+        duration: SimDuration,
+        world: &crate::scenario::WorldSpec,
+    ) -> World {
+        World {
+            lanes: Vec::new(),
+            routes: Vec::new(),
+            zones: Vec::new(),
+            vehicles,
+            tracks: Vec::new(),
+            static_scene: statics::build_static_scene(world),
+            step_ns: RECORDED_STEP_NS,
+            duration,
+            ground_z_m: world.ground_z_m,
+            recorded: tracks,
+            recorded_sweeps: sweeps,
+        }
+    }
+
+    /// The recorded sweeps of `vehicle`; `None` in a simulated world.
+    pub fn recorded_sweeps(&self, vehicle: usize) -> Option<&[RecordedSweep]> {
+        if self.recorded.is_empty() {
+            return None;
+        }
+        Some(self.recorded_sweeps.get(vehicle).map_or(&[], Vec::as_slice))
     }
 
     pub fn vehicles(&self) -> &[VehicleInfo] {
@@ -172,11 +219,17 @@ impl World {
 
     /// Length of `vehicle`'s route [m] (0 for an unknown id).
     pub fn route_length_m(&self, vehicle: usize) -> f64 {
+        if let Some(r) = self.recorded.get(vehicle) {
+            return r.length_m();
+        }
         self.routes.get(vehicle).map_or(0.0, |r| r.length_m)
     }
 
     /// Whether `vehicle` reached the end of its route (and left) within the duration.
     pub fn route_completed(&self, vehicle: usize) -> bool {
+        if let Some(r) = self.recorded.get(vehicle) {
+            return r.end_ns().is_some_and(|end| end < self.duration.as_nanos());
+        }
         self.tracks.get(vehicle).is_some_and(|t| t.completed)
     }
 
@@ -185,6 +238,9 @@ impl World {
     pub fn state(&self, vehicle: usize, t: SimTime) -> Option<VehicleState> {
         if t.as_nanos() > self.duration.as_nanos() {
             return None;
+        }
+        if !self.recorded.is_empty() {
+            return self.recorded.get(vehicle)?.state(t.as_nanos());
         }
         let tr = self.tracks.get(vehicle)?;
         let spawn = tr.spawn_step?;
