@@ -46,11 +46,13 @@ pub fn read_pcd(bytes: &[u8]) -> Result<Vec<PcdPoint>, PcdError> {
     let w = layout.fields.len();
     let pick = |row: &[f32]| idx.map(|i| i.map_or(0.0, |i| row[i]));
     if layout.binary {
-        if body.len() < layout.points * w * 4 {
+        // Checked before anything is allocated: POINTS may claim more than the bytes hold.
+        let need = layout.points.checked_mul(w * 4).filter(|n| *n <= body.len());
+        if need.is_none() {
             return Err(PcdError(format!(
                 "{} points of {w} fields need {} bytes of data, the file has {}",
                 layout.points,
-                layout.points * w * 4,
+                (layout.points as u128) * (w as u128) * 4,
                 body.len()
             )));
         }
@@ -64,7 +66,8 @@ pub fn read_pcd(bytes: &[u8]) -> Result<Vec<PcdPoint>, PcdError> {
         return Ok((0..layout.points).map(|k| pick(&row(k))).collect());
     }
     let text = std::str::from_utf8(body).map_err(|_| PcdError("ASCII data not UTF-8".into()))?;
-    let mut out = Vec::with_capacity(layout.points);
+    // At most one point per line of the data (POINTS alone does not size the allocation).
+    let mut out = Vec::with_capacity(layout.points.min(text.lines().count()));
     for (k, line) in text.lines().filter(|l| !l.trim().is_empty()).enumerate() {
         let row: Result<Vec<f32>, _> = line.split_whitespace().map(str::parse::<f32>).collect();
         match row {
@@ -168,6 +171,11 @@ mod tests {
         let f64s = "FIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nPOINTS 0\nDATA binary\n";
         assert!(read_pcd(f64s.as_bytes()).unwrap_err().0.contains("float32"));
         assert!(read_pcd(b"VERSION 0.7\n").unwrap_err().0.contains("no DATA"));
+        let huge = format!("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS {}\nDATA ", usize::MAX);
+        for data in ["binary\n", "ascii\n1 2 3\n"] {
+            let err = read_pcd(format!("{huge}{data}").as_bytes()).unwrap_err().0;
+            assert!(err.contains("need") || err.contains("data rows"), "{data}: {err}");
+        }
         let lzf = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 0\nDATA binary_compressed\n";
         assert!(read_pcd(lzf.as_bytes()).unwrap_err().0.contains("unsupported"));
     }
