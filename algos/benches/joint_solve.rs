@@ -13,9 +13,9 @@ use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughpu
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
-use slammot_algos::geometry::{wrap_angle, Pose2};
+use slammot_algos::geometry::Pose2;
 use slammot_algos::tracking::{
-    JointGraphParams, JointGraphTracker, ObjectDetection, Tracker, TrackerFrame, TrackerOutput,
+    JointGraphParams, JointGraphTracker, ObjectDetection, Tracker, TrackerFrame,
 };
 
 const OBJECTS: usize = 10;
@@ -67,49 +67,6 @@ fn frames(n: usize) -> Vec<TrackerFrame> {
         .collect()
 }
 
-/// The largest difference between two outputs' floats (poses, velocities, sizes, solve cost
-/// relative to its size), or `None` when their structure differs (stamps, track ids and hits,
-/// iterations, variables, factors).
-fn max_difference(a: &TrackerOutput, b: &TrackerOutput) -> Option<f64> {
-    let same = a.stamp_ns == b.stamp_ns
-        && a.tracks.len() == b.tracks.len()
-        && a.tracks.iter().zip(&b.tracks).all(|(s, t)| s.id == t.id && s.hits == t.hits)
-        && match (&a.solve, &b.solve) {
-            (Some(s), Some(t)) => {
-                (s.iterations, s.variables, s.factors) == (t.iterations, t.variables, t.factors)
-            }
-            (None, None) => true,
-            _ => false,
-        };
-    if !same {
-        return None;
-    }
-    let pose = |p: &Pose2, q: &Pose2| {
-        (p.x_m - q.x_m)
-            .abs()
-            .max((p.y_m - q.y_m).abs())
-            .max(wrap_angle(p.yaw_rad - q.yaw_rad).abs())
-    };
-    let mut d = pose(&a.ego_pose, &b.ego_pose);
-    for (s, t) in a.tracks.iter().zip(&b.tracks) {
-        for (x, y) in [
-            (s.x_m, t.x_m),
-            (s.y_m, t.y_m),
-            (wrap_angle(s.yaw_rad - t.yaw_rad), 0.0),
-            (s.speed_mps, t.speed_mps),
-            (s.yaw_rate_radps, t.yaw_rate_radps),
-            (s.length_m, t.length_m),
-            (s.width_m, t.width_m),
-        ] {
-            d = d.max((x - y).abs());
-        }
-    }
-    if let (Some(s), Some(t)) = (&a.solve, &b.solve) {
-        d = d.max((s.cost - t.cost).abs() / s.cost.abs().max(1.0));
-    }
-    Some(d)
-}
-
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("joint_solve");
     g.throughput(Throughput::Elements(1));
@@ -138,7 +95,7 @@ fn bench(c: &mut Criterion) {
         );
         let reference = base.clone().with_reference_solver();
         let want = reference.clone().on_frame(next);
-        let d = max_difference(&out, &want);
+        let d = out.max_difference(&want);
         assert!(d.is_some_and(|d| d <= 1e-9), "window {window}: {d:?}");
         g.bench_function(format!("keyframes_{window}"), |b| {
             b.iter_batched(|| base.clone(), |mut t| t.on_frame(next), BatchSize::SmallInput)

@@ -383,7 +383,7 @@ fn fast_solver_gives_the_reference_output() {
         let fast = run(&mut JointGraphTracker::new(params.clone()), &frames);
         let reference = run(&mut JointGraphTracker::new(params).with_reference_solver(), &frames);
         for (k, (a, b)) in fast.iter().zip(&reference).enumerate() {
-            let d = max_difference(a, b);
+            let d = a.max_difference(b);
             assert!(
                 d.is_some_and(|d| d <= 1e-9),
                 "exclusive {exclusive_association} frame {k}: {d:?}\n{a:?}\n{b:?}"
@@ -392,49 +392,6 @@ fn fast_solver_gives_the_reference_output() {
         let tracking = fast.iter().filter(|o| !o.tracks.is_empty()).count();
         assert!(tracking > 45, "exclusive {exclusive_association}: {tracking} frames");
     }
-}
-
-/// The largest difference between two outputs' floats (poses, velocities, sizes, solve cost
-/// relative to its size), or `None` when their structure differs (stamps, track ids and hits,
-/// iterations, variables, factors).
-fn max_difference(a: &TrackerOutput, b: &TrackerOutput) -> Option<f64> {
-    let same = a.stamp_ns == b.stamp_ns
-        && a.tracks.len() == b.tracks.len()
-        && a.tracks.iter().zip(&b.tracks).all(|(s, t)| s.id == t.id && s.hits == t.hits)
-        && match (&a.solve, &b.solve) {
-            (Some(s), Some(t)) => {
-                (s.iterations, s.variables, s.factors) == (t.iterations, t.variables, t.factors)
-            }
-            (None, None) => true,
-            _ => false,
-        };
-    if !same {
-        return None;
-    }
-    let pose = |p: &Pose2, q: &Pose2| {
-        (p.x_m - q.x_m)
-            .abs()
-            .max((p.y_m - q.y_m).abs())
-            .max(wrap_angle(p.yaw_rad - q.yaw_rad).abs())
-    };
-    let mut d = pose(&a.ego_pose, &b.ego_pose);
-    for (s, t) in a.tracks.iter().zip(&b.tracks) {
-        for (x, y) in [
-            (s.x_m, t.x_m),
-            (s.y_m, t.y_m),
-            (wrap_angle(s.yaw_rad - t.yaw_rad), 0.0),
-            (s.speed_mps, t.speed_mps),
-            (s.yaw_rate_radps, t.yaw_rate_radps),
-            (s.length_m, t.length_m),
-            (s.width_m, t.width_m),
-        ] {
-            d = d.max((x - y).abs());
-        }
-    }
-    if let (Some(s), Some(t)) = (&a.solve, &b.solve) {
-        d = d.max((s.cost - t.cost).abs() / s.cost.abs().max(1.0));
-    }
-    Some(d)
 }
 
 /// NaN and degenerate detections are dropped, empty frames are fine, frames with a stamp not

@@ -154,6 +154,52 @@ pub struct TrackerOutput {
     pub solve: Option<SolveStats>,
 }
 
+impl TrackerOutput {
+    /// The largest difference between two outputs' floats (poses, velocities, sizes, solve cost
+    /// relative to its size), or `None` when their structure differs (stamps, track ids and hits,
+    /// iterations, variables, factors).
+    pub fn max_difference(&self, other: &TrackerOutput) -> Option<f64> {
+        let (a, b) = (self, other);
+        let same = a.stamp_ns == b.stamp_ns
+            && a.tracks.len() == b.tracks.len()
+            && a.tracks.iter().zip(&b.tracks).all(|(s, t)| s.id == t.id && s.hits == t.hits)
+            && match (&a.solve, &b.solve) {
+                (Some(s), Some(t)) => {
+                    (s.iterations, s.variables, s.factors) == (t.iterations, t.variables, t.factors)
+                }
+                (None, None) => true,
+                _ => false,
+            };
+        if !same {
+            return None;
+        }
+        let pose = |p: &Pose2, q: &Pose2| {
+            (p.x_m - q.x_m)
+                .abs()
+                .max((p.y_m - q.y_m).abs())
+                .max(crate::geometry::wrap_angle(p.yaw_rad - q.yaw_rad).abs())
+        };
+        let mut d = pose(&a.ego_pose, &b.ego_pose);
+        for (s, t) in a.tracks.iter().zip(&b.tracks) {
+            for (x, y) in [
+                (s.x_m, t.x_m),
+                (s.y_m, t.y_m),
+                (crate::geometry::wrap_angle(s.yaw_rad - t.yaw_rad), 0.0),
+                (s.speed_mps, t.speed_mps),
+                (s.yaw_rate_radps, t.yaw_rate_radps),
+                (s.length_m, t.length_m),
+                (s.width_m, t.width_m),
+            ] {
+                d = d.max((x - y).abs());
+            }
+        }
+        if let (Some(s), Some(t)) = (&a.solve, &b.solve) {
+            d = d.max((s.cost - t.cost).abs() / s.cost.abs().max(1.0));
+        }
+        Some(d)
+    }
+}
+
 /// A multi-object tracker of one ego.
 pub trait Tracker: Send {
     fn name(&self) -> &'static str;
