@@ -20,6 +20,7 @@
 //!  assignment: rectangular min-cost (Hungarian) assignment with an optional gate
 //!  bev:        BevGrid, FeatureMap, BinaryMask (rasters of perception and place recognition)
 //!  conformance (feature `conformance`): test macros checking stage implementations
+//!  trust:      consistency checks of collaborators (pose, free space, time), trust scores
 //!  localization: PoseSource (oracle, noisy, constant-offset; later the cooperative SLAM estimate)
 //! ```
 
@@ -33,5 +34,6 @@ pub mod localization;
 pub mod perception;
 pub mod slam;
 pub mod tracking;
+pub mod trust;
 
 pub use geometry::{bev_iou, Box3, LidarPoint, OrientedBox, PointCloud, Pose2, Pose3, Se3};

@@ -1,6 +1,6 @@
 //! The validated scenario sections that belong to the stages rather than to the world:
 //! `[channel]`, `[messages]`, `[perception]`, `[output]`, `[slam]`, `[cslam]` and
-//! `[tracking]`. The scenario loader validates them (so `slammot validate` reports their
+//! `[tracking]`, `[attacks]` and `[defences]`. The scenario loader validates them (so `slammot validate` reports their
 //! problems with file, line and key); the run, the stack and the CLI read them.
 //!
 //! ```text
@@ -16,6 +16,7 @@ pub mod perception;
 pub mod preset;
 pub mod section;
 pub mod stages;
+pub mod trust;
 
 pub use cslam::CslamConfig;
 pub use messages::MessagesConfig;
@@ -24,3 +25,4 @@ pub use perception::PerceptionConfig;
 pub use preset::Preset;
 pub use section::{from_section, SectionError};
 pub use stages::{MotionPriorSource, PlaceConfig, SlamConfig, TrackingConfig};
+pub use trust::{AttackKind, AttackSpec, AttacksConfig, DefenceMode, DefencesConfig};

@@ -74,7 +74,7 @@ impl Sim<'_> {
 
     /// A decoded delivery at `receiver`; returns a short verdict for the event log.
     pub fn deliver(&mut self, ctx: &mut Ctx<'_>, receiver: usize, env: &Envelope) -> String {
-        match self.stacks[receiver].on_message(env) {
+        match self.stacks[receiver].on_message(ctx.now().0, env) {
             Ok(out) => {
                 self.carry_out(ctx, receiver, out);
                 String::new()
@@ -111,7 +111,9 @@ impl Sim<'_> {
 
     /// Judges the detections of ego `cav`'s frame against ground truth and hands the frame to the
     /// output sinks.
-    fn evaluate_detections(&mut self, cav: usize, est: DetectionEstimate) {
+    fn evaluate_detections(&mut self, cav: usize, mut est: DetectionEstimate) {
+        let judgements = std::mem::take(&mut est.judgements);
+        self.record_judgements(cav, est.stamp_ns, judgements);
         let t = SimTime(est.stamp_ns);
         let Some(pose) = self.world.state(self.cavs[cav].vehicle, t).map(|s| s.pose) else {
             return;

@@ -201,6 +201,8 @@ pub(super) struct Sim<'a> {
     pub track_log: OdometryLog,
     /// The tracks of every tracking ego's frame against ground truth.
     pub tracking: super::tracking_eval::TrackingLog,
+    /// The defences' judgements, labelled with the attacks (see [`super::trust_eval`]).
+    pub trust_log: super::trust_eval::TrustLog,
     /// Recording and scan exports (see [`super::sinks`]).
     pub sinks: Vec<Box<dyn Sink>>,
     pub end: SimTime,
@@ -289,6 +291,7 @@ impl<'a> Sim<'a> {
             inter_vehicle_log: Default::default(),
             track_log: OdometryLog::default(),
             tracking: Default::default(),
+            trust_log: Default::default(),
             sinks,
             end: SimTime::ZERO + SimDuration::from_secs_f64(scn.scenario.duration_s),
             failure: None,

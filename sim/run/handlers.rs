@@ -53,8 +53,16 @@ impl Sim<'_> {
         }
         hist.push_front([s.pose.x_m, s.pose.y_m]);
         hist.truncate(BEACON_PATH_POINTS);
+        // An attacking CAV lies about its pose in its beacons too.
+        let attack = self.scn.attacks.by_cav.get(&self.cavs[cav].name);
+        let pose = match attack.and_then(|a| a.pose_offset_at(now.as_secs_f64())) {
+            Some([dx, dy, dyaw]) => {
+                Pose2::new(s.pose.x_m + dx, s.pose.y_m + dy, s.pose.yaw_rad + dyaw)
+            }
+            None => s.pose,
+        };
         let beacon = Beacon {
-            pose: s.pose,
+            pose,
             speed_mps: s.speed_mps as f32,
             yaw_rate_rps: s.yaw_rate_rps as f32,
             accel_mps2: s.accel_mps2 as f32,

@@ -40,6 +40,7 @@ mod sweep_runner;
 mod tallies;
 mod tracking_eval;
 mod trajectory;
+mod trust_eval;
 
 pub use driver::{run, run_with, ProgressFn, RunError, RunOptions, RunOutcome, SteppedRun};
 pub use events::Event;

@@ -23,6 +23,7 @@ impl Sim<'_> {
         self.inter_vehicle_metrics(&mut m);
         self.place_recognition_metrics(&mut m);
         self.tracking_metrics(&mut m);
+        self.trust_metrics(&mut m);
         for kind in MessageKind::ALL {
             let Some(o) = self.outcomes.kinds.get(&(kind as u64)) else { continue };
             if o.messages_offered == 0 {
@@ -102,6 +103,9 @@ impl Sim<'_> {
         }
         if let Some(csv) = self.inter_vehicle_csv() {
             write_file(dir, "cslam_attempts.csv", csv.as_bytes())?;
+        }
+        if let Some(csv) = self.trust_csv() {
+            write_file(dir, "trust.csv", csv.as_bytes())?;
         }
         self.write_tracks(dir)?;
         self.write_joint_graphs(dir)?;

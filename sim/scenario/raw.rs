@@ -20,6 +20,8 @@ pub struct RawScenario {
     pub slam: toml::Table,
     pub cslam: toml::Table,
     pub tracking: toml::Table,
+    pub attacks: toml::Table,
+    pub defences: toml::Table,
     pub sweep: toml::Table,
     pub output: toml::Table,
     /// Written by runs next to their resolved configuration; ignored when read back.

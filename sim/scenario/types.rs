@@ -35,6 +35,12 @@ pub struct Scenario {
     pub cslam: crate::config::CslamConfig,
     /// `[tracking]`: the tracker (no keys yet).
     pub tracking: crate::config::TrackingConfig,
+    /// `[attacks]`: collaborators that lie (none by default).
+    #[serde(skip_serializing_if = "crate::config::AttacksConfig::is_empty")]
+    pub attacks: crate::config::AttacksConfig,
+    /// `[defences]`: the egos' consistency checks and trust scores (none by default).
+    #[serde(skip_serializing_if = "crate::config::DefencesConfig::is_default")]
+    pub defences: crate::config::DefencesConfig,
     /// `[sweep]`: passed through, validated by the sweep engine.
     pub sweep: toml::Table,
 }

@@ -47,6 +47,8 @@ pub fn scenario(c: &mut Checks, r: &RawScenario, file_name: &str) -> Scenario {
         slam: section(c, crate::config::SlamConfig::from_table(&r.slam)),
         cslam: section(c, crate::config::CslamConfig::from_table(&r.cslam)),
         tracking: section(c, crate::config::TrackingConfig::from_table(&r.tracking)),
+        attacks: section(c, crate::config::AttacksConfig::from_table(&r.attacks)),
+        defences: section(c, crate::config::DefencesConfig::from_table(&r.defences)),
         sweep: r.sweep.clone(),
     };
     if s.cslam.cooperates() && s.slam.odometry.is_none() {

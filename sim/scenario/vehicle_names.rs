@@ -20,5 +20,13 @@ pub fn check_vehicle_names(scn: &Scenario) -> Vec<(String, String)> {
             problems.push((format!("{key}[{i}]"), format!("'{n}' is not a CAV; valid: {valid}")));
         }
     }
+    for name in scn.attacks.by_cav.keys() {
+        if !cavs.contains(&name.as_str()) {
+            problems.push((
+                format!("attacks.{name}"),
+                format!("'{name}' is not a CAV; valid: {}", cavs.join(", ")),
+            ));
+        }
+    }
     problems
 }

@@ -5,6 +5,8 @@
 use super::cslam::CooperativeSlam;
 use super::local::LocalStages;
 use super::odometry::LocalOdometry;
+use super::perception::attack::Attacker;
+use super::perception::defence::Defence;
 use super::perception::{state::PerceptionState, CooperativePerception};
 use super::tracking::TrackingStage;
 use super::VehicleStack;
@@ -82,6 +84,9 @@ pub fn build_stacks(
                     pr_targets: pr.iter().copied().filter(|&v| v != id).collect(),
                     own_size_m: c.size_m,
                     state: PerceptionState::default(),
+                    attack: (scn.attacks.by_cav.get(&c.name).cloned())
+                        .map(|a| Attacker::new(a, scn.sensors.lidar.mount_height_m)),
+                    defence: scn.defences.is_on().then(|| Defence::new(&scn.defences)),
                 },
                 tracking: (scn.tracking.tracker.as_ref())
                     .filter(|_| local.odometry.is_some() && (all || cfg.egos.contains(&c.name)))

@@ -14,7 +14,8 @@
 //!                     4. ego:     select timer (handshake) and fuse timer
 //!  on_message         coop: answer requests, store replies and data
 //!  on_timer(Select)   coop: choose among the replies (messages)
-//!  on_timer(Fuse)     coop: fuse and decode -> detections estimate
+//!  on_timer(Fuse)     coop: defences judge each neighbour (trust), fuse and decode ->
+//!                        detections estimate
 //!                     6. tracking: the fused detections, the sweep's odometry pose and the
 //!                        cooperative SLAM's keyframe pose -> tracks estimate
 //! ```
@@ -153,9 +154,19 @@ impl VehicleStack {
         out
     }
 
-    /// A message delivered to this CAV (already checked against its checksum). Kinds no stage
-    /// of this stack reads are ignored; an undecodable body is an error for the run to count.
-    pub fn on_message(&mut self, env: &Envelope) -> Result<StackOutput, String> {
+    /// A message delivered to this CAV at `now_ns` (already checked against its checksum).
+    /// Kinds no stage of this stack reads are ignored; an undecodable body is an error for the
+    /// run to count.
+    pub fn on_message(&mut self, now_ns: u64, env: &Envelope) -> Result<StackOutput, String> {
+        if env.kind == MessageKind::Beacon {
+            // Beacons are read by the defences only (the neighbour's own track).
+            if self.perception.defence.is_some() {
+                let b =
+                    crate::protocol::Beacon::decode(&env.payload).ok_or("undecodable beacon")?;
+                self.perception.on_beacon(env.stamp_ns, env.sender, b);
+            }
+            return Ok(StackOutput::default());
+        }
         if env.kind.is_slam() {
             return match &mut self.cslam {
                 Some(c) => c.on_message(env),
@@ -173,7 +184,7 @@ impl VehicleStack {
         if !perception {
             return Ok(StackOutput::default());
         }
-        let messages = self.perception.on_message(env, self.pose.as_ref())?;
+        let messages = self.perception.on_message(now_ns, env, self.pose.as_ref())?;
         Ok(StackOutput { messages, ..StackOutput::default() })
     }
 }

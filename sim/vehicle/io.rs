@@ -6,6 +6,7 @@ use crate::protocol::MessageKind;
 use crate::sensors::{GnssFix, WheelOdometrySample};
 use slammot_algos::perception::Detection;
 use slammot_algos::slam::odometry::OdometryEstimate;
+use slammot_algos::trust::{CheckKind, Verdict};
 use slammot_algos::{PointCloud, Pose2};
 use std::fmt;
 use std::sync::Arc;
@@ -86,6 +87,24 @@ pub struct DetectionEstimate {
     pub fused_from: Vec<u32>,
     /// The frame's own sweep (for snapshots and recordings).
     pub cloud: Arc<PointCloud>,
+    /// With `[defences]`: how each neighbour of the frame was judged.
+    pub judgements: Vec<Judgement>,
+}
+
+/// How the ego's defences judged one neighbour in one frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Judgement {
+    pub sender: u32,
+    /// Every configured check's verdict.
+    pub verdicts: Vec<(CheckKind, Verdict)>,
+    /// The trust after this frame.
+    pub trust: f64,
+    /// Whether the trust is below the threshold (the neighbour is flagged).
+    pub below_threshold: bool,
+    /// Whether it was left out of the fusion (flagged, in `exclude` mode).
+    pub excluded: bool,
+    /// Whether data of it reached the frame (else only stray messages were judged).
+    pub had_data: bool,
 }
 
 /// What the stack estimates, for evaluation (detections, the own pose, tracks).

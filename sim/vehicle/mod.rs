@@ -30,7 +30,9 @@ pub mod perception;
 pub mod tracking;
 
 pub use build::{build_stacks, detector, CavSpec};
-pub use io::{DetectionEstimate, Estimate, Outgoing, SensorInput, StackOutput, SweepInput, Timer};
+pub use io::{
+    DetectionEstimate, Estimate, Judgement, Outgoing, SensorInput, StackOutput, SweepInput, Timer,
+};
 
 use local::LocalStages;
 use perception::CooperativePerception;

@@ -11,7 +11,7 @@ use slammot_algos::localization::PoseSource;
 use slammot_algos::perception::fusion::{warp_mask, warp_values};
 use slammot_algos::perception::selection::{Candidate, EgoView, NeighbourView, Payload, Reply};
 use slammot_algos::perception::{BinaryMask, Detection, NUM_CHANNELS};
-use slammot_algos::OrientedBox;
+use slammot_algos::{OrientedBox, Pose2};
 
 /// Requests older than this are forgotten [ns].
 const REQUEST_MEMORY_NS: u64 = 1_000_000_000;
@@ -19,17 +19,26 @@ const REQUEST_MEMORY_NS: u64 = 1_000_000_000;
 /// Largest vehicle length or width a reply may claim [m].
 const MAX_VEHICLE_SIZE_M: f32 = 30.0;
 
-fn out(to: Option<u32>, kind: MessageKind, prefix: Prefix, body: &[u8], cells: u64) -> Outgoing {
-    Outgoing {
-        to,
-        kind,
-        stamp_ns: prefix.ego_stamp_ns,
-        payload: wire::encode(&prefix, body),
-        cells,
-    }
-}
-
 impl CooperativePerception {
+    /// A message of this CAV, its prefix as an attacker falsifies it (when this CAV attacks).
+    fn out(
+        &self,
+        to: Option<u32>,
+        kind: MessageKind,
+        prefix: Prefix,
+        body: &[u8],
+        cells: u64,
+    ) -> Outgoing {
+        let prefix = self.attack.as_ref().map_or(prefix, |a| a.falsify(prefix));
+        Outgoing {
+            to,
+            kind,
+            stamp_ns: prefix.ego_stamp_ns,
+            payload: wire::encode(&prefix, body),
+            cells,
+        }
+    }
+
     /// A new frame: open the policy's exchange (broadcast payload, request or direct ask) and,
     /// as ego, keep the frame for its fusion deadline.
     pub fn open(&mut self, frame: &Frame) -> Vec<Outgoing> {
@@ -37,15 +46,21 @@ impl CooperativePerception {
         let own =
             Prefix { target: BROADCAST, ego_stamp_ns: frame.stamp_ns, sender_pose: frame.believed };
         let exchange = self.exchange();
+        if let Some(a) = &mut self.attack {
+            a.remember(frame);
+        }
         if exchange == Exchange::Broadcast {
-            let fe = &frame.front_end;
+            let sent = self.attack.as_ref().map_or(frame, |a| a.frame_to_send(frame));
+            let fe = &sent.front_end;
             let view = NeighbourView {
                 features: &fe.features,
                 confidence: &fe.confidence,
                 dynamic: &fe.dynamic,
                 ego_request: None,
             };
-            msgs.extend(self.payload_message(None, own, frame, &self.policy.payload(&view)));
+            let payload = self.policy.payload(&view);
+            let prefix = Prefix { sender_pose: sent.believed, ..own };
+            msgs.extend(self.payload_message(None, prefix, sent, &payload, None));
         }
         if self.is_ego && exchange != Exchange::Alone {
             let request = if self.policy.sends_request_map() {
@@ -56,16 +71,17 @@ impl CooperativePerception {
             };
             if exchange == Exchange::Handshake {
                 let body = [&[0u8][..], &request].concat();
-                msgs.push(out(None, MessageKind::PerceptionRequest, own, &body, 0));
+                msgs.push(self.out(None, MessageKind::PerceptionRequest, own, &body, 0));
             } else if exchange == Exchange::Direct {
                 for &to in &self.pr_targets {
                     let p = Prefix { target: to, ..own };
                     let body = [&[1u8][..], &request].concat();
-                    msgs.push(out(Some(to), MessageKind::PerceptionRequest, p, &body, 0));
+                    msgs.push(self.out(Some(to), MessageKind::PerceptionRequest, p, &body, 0));
                 }
             }
         }
         if self.is_ego {
+            self.note_frame(frame.stamp_ns);
             let pending = EgoFrame {
                 frame: frame.clone(),
                 replies: Vec::new(),
@@ -78,42 +94,64 @@ impl CooperativePerception {
         msgs
     }
 
-    /// Encodes what this CAV sends for `payload`.
+    /// Encodes what this CAV sends for `payload` (as an attacker falsifies it). `ego`: the
+    /// requesting ego's claimed world pose (none for a broadcast).
     fn payload_message(
         &self,
         to: Option<u32>,
         prefix: Prefix,
         f: &Frame,
         payload: &Payload,
+        ego: Option<Pose2>,
     ) -> Option<Outgoing> {
         let fe = &f.front_end;
+        let attack = self.attack.as_ref();
         let (kind, body, cells) = match payload {
             Payload::Nothing => return None,
             Payload::RawPoints { keep_every } => {
-                (MessageKind::RawCloud, codec::encode_points(&f.cloud, *keep_every), 0)
+                let removed = attack.and_then(|a| a.cloud(f, &f.cloud));
+                let cloud = removed.as_ref().unwrap_or(&f.cloud);
+                (MessageKind::RawCloud, codec::encode_points(cloud, *keep_every), 0)
             }
             Payload::Boxes { min_score } => {
                 let kept: Vec<Detection> =
                     fe.detections.iter().filter(|d| d.score >= *min_score).cloned().collect();
+                let kept = match attack {
+                    Some(a) => a.boxes(f, kept, ego),
+                    None => kept,
+                };
                 (MessageKind::Boxes, codec::encode_boxes(&kept), 0)
             }
-            Payload::FullFeatures => (
-                MessageKind::Features,
-                codec::encode_full_features(&fe.features),
-                fe.features.num_cells() as u64,
-            ),
+            Payload::FullFeatures => {
+                let body = match attack {
+                    Some(a) => {
+                        codec::encode_full_features(&a.features(f, fe.features.clone(), ego))
+                    }
+                    None => codec::encode_full_features(&fe.features),
+                };
+                (MessageKind::Features, body, fe.features.num_cells() as u64)
+            }
             Payload::SparseFeatures { cells } => {
                 let m = fe.features.select_cells(cells);
-                (MessageKind::Features, codec::encode_sparse_features(&m), cells.len() as u64)
+                let (m, n) = match attack {
+                    Some(a) => {
+                        let m = a.features(f, m, ego);
+                        let n = m.present_count();
+                        (m, n)
+                    }
+                    None => (m, cells.len()),
+                };
+                (MessageKind::Features, codec::encode_sparse_features(&m), n as u64)
             }
         };
-        Some(out(to, kind, prefix, &body, cells))
+        Some(self.out(to, kind, prefix, &body, cells))
     }
 
     /// A perception message delivered to this CAV. Undecodable bodies are an error (counted by
     /// the run).
     pub fn on_message(
         &mut self,
+        now_ns: u64,
         env: &Envelope,
         pose: &dyn PoseSource,
     ) -> Result<Vec<Outgoing>, String> {
@@ -128,9 +166,13 @@ impl CooperativePerception {
         };
         match env.kind {
             MessageKind::PerceptionRequest => self.on_request(env.sender, prefix, body),
-            MessageKind::PerceptionReply => self.on_reply(env.sender, prefix, body).map(|_| vec![]),
+            MessageKind::PerceptionReply => {
+                self.note_stray(now_ns, env.sender, &prefix);
+                self.on_reply(env.sender, prefix, body).map(|_| vec![])
+            }
             MessageKind::Features | MessageKind::Boxes | MessageKind::RawCloud => {
-                self.on_data(env.sender, env.kind, prefix, body).map(|_| vec![])
+                self.note_stray(now_ns, env.sender, &prefix);
+                self.on_data(now_ns, env.sender, env.kind, prefix, body).map(|_| vec![])
             }
             _ => Ok(Vec::new()),
         }
@@ -144,6 +186,10 @@ impl CooperativePerception {
         body: &[u8],
     ) -> Result<Vec<Outgoing>, String> {
         let Some(latest) = self.state.latest.clone() else { return Ok(Vec::new()) };
+        let latest = match &self.attack {
+            Some(a) => a.frame_to_send(&latest).clone(),
+            None => latest,
+        };
         let (round, rest) = body.split_first().ok_or("empty request")?;
         let key = (ego, prefix.ego_stamp_ns);
         if !rest.is_empty() {
@@ -177,9 +223,10 @@ impl CooperativePerception {
                 }
                 None => return Ok(Vec::new()),
             };
-            Some(out(Some(ego), MessageKind::PerceptionReply, answer, &body, 0))
+            Some(self.out(Some(ego), MessageKind::PerceptionReply, answer, &body, 0))
         } else {
-            self.payload_message(Some(ego), answer, &latest, &self.policy.payload(&view))
+            let payload = self.policy.payload(&view);
+            self.payload_message(Some(ego), answer, &latest, &payload, Some(prefix.sender_pose))
         };
         Ok(msg.into_iter().collect())
     }
@@ -218,6 +265,7 @@ impl CooperativePerception {
     /// As ego: data of `sender` (a broadcast, or the answer to this ego's frame).
     fn on_data(
         &mut self,
+        arrival_ns: u64,
         sender: u32,
         kind: MessageKind,
         prefix: Prefix,
@@ -238,6 +286,7 @@ impl CooperativePerception {
         };
         let r = Received {
             sender_stamp_ns: prefix.ego_stamp_ns,
+            arrival_ns,
             sender_pose: prefix.sender_pose,
             content: std::sync::Arc::new(content),
         };
@@ -291,7 +340,7 @@ impl CooperativePerception {
             .into_iter()
             .map(|to| {
                 let p = Prefix { target: to, ..prefix };
-                out(Some(to), MessageKind::PerceptionRequest, p, &[1u8], 0)
+                self.out(Some(to), MessageKind::PerceptionRequest, p, &[1u8], 0)
             })
             .collect()
     }

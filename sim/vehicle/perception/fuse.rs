@@ -14,19 +14,23 @@ impl CooperativePerception {
     /// As ego, at the fusion deadline of frame `stamp_ns`: fuse what arrived, decode.
     pub fn fuse_frame(&mut self, stamp_ns: u64) -> Option<DetectionEstimate> {
         let max_age_ns = (self.cfg.max_age_ms * 1e6) as u64;
-        let p = self.state.pending.remove(&stamp_ns)?;
+        let mut p = self.state.pending.remove(&stamp_ns)?;
         self.state.pending.retain(|s, _| *s > stamp_ns);
-        let mut inputs: Vec<(u32, Received)> = p.received.into_iter().collect();
+        let mut inputs: Vec<(u32, Received, bool)> =
+            std::mem::take(&mut p.received).into_iter().map(|(s, r)| (s, r, true)).collect();
         for (sender, r) in &self.state.inbox {
             if r.sender_stamp_ns.abs_diff(stamp_ns) <= max_age_ns {
-                inputs.push((*sender, r.clone()));
+                inputs.push((*sender, r.clone(), false));
             }
         }
-        inputs.sort_by_key(|(s, _)| *s);
+        inputs.sort_by_key(|(s, _, _)| *s);
+        let (inputs, judgements) = self.defend(&p, inputs);
+        let inputs: Vec<(u32, Received)> = inputs.into_iter().map(|(s, r, _)| (s, r)).collect();
         let fused_from: Vec<u32> = inputs.iter().map(|(s, _)| *s).collect();
         self.state.last_fused_from = fused_from.clone();
         let detections = self.fuse(&p.frame, &inputs);
-        Some(DetectionEstimate { stamp_ns, detections, fused_from, cloud: p.frame.cloud })
+        let cloud = p.frame.cloud;
+        Some(DetectionEstimate { stamp_ns, detections, fused_from, cloud, judgements })
     }
 
     /// Detections of the ego frame `ego` with the neighbours' data `inputs`.

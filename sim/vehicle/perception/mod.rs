@@ -12,8 +12,12 @@
 //!     v
 //!  fuse timer -> fuse(): warp with believed poses, fuse, decode -> detections estimate
 //! ```
-//! Lost or late messages are simply not fused.
+//! Lost or late messages are simply not fused. With `[defences]`, every neighbour is judged
+//! before the fusion (defence.rs) and one below its trust threshold is left out; with
+//! `[attacks]`, an attacking CAV falsifies what it sends (attack.rs).
 
+pub mod attack;
+pub mod defence;
 mod exchange;
 mod fuse;
 pub mod state;
@@ -28,7 +32,7 @@ use std::sync::Arc;
 
 /// Margin added to a vehicle's length and width when its body is left out of a mask [m] (box
 /// fits and the mask's cells reach about a cell beyond the body on each side).
-const BODY_MARGIN_M: f64 = 1.0;
+pub(crate) const BODY_MARGIN_M: f64 = 1.0;
 
 /// The body of a vehicle of length `l` and width `w` [m] at `pose`, with the margin.
 fn footprint_at(pose: slammot_algos::Pose2, l: f64, w: f64) -> OrientedBox {
@@ -65,6 +69,10 @@ pub struct CooperativePerception {
     /// Length and width of this CAV [m] (its own footprint, centred on its sensor).
     pub own_size_m: [f64; 2],
     pub state: PerceptionState,
+    /// `[attacks]`: what this CAV falsifies in what it sends, when it attacks.
+    pub attack: Option<attack::Attacker>,
+    /// `[defences]`: the checks this CAV runs as ego.
+    pub defence: Option<defence::Defence>,
 }
 
 impl CooperativePerception {

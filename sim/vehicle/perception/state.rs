@@ -2,11 +2,13 @@
 //! requests as a neighbour), the requests it answers, and, as an ego, its frames waiting for
 //! their fusion deadline and the latest broadcast of each neighbour.
 
+use crate::protocol::Beacon;
 use slammot_algos::perception::decoder::Detection;
 use slammot_algos::perception::selection::Reply;
 use slammot_algos::perception::{FeatureMap, FrontEnd};
+use slammot_algos::trust::{Timing, TrustScore};
 use slammot_algos::{PointCloud, Pose2};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, VecDeque};
 use std::sync::Arc;
 
 /// The single-vehicle result of one sweep.
@@ -33,6 +35,8 @@ pub enum Content {
 #[derive(Debug, Clone)]
 pub struct Received {
     pub sender_stamp_ns: u64,
+    /// When it was delivered [ns].
+    pub arrival_ns: u64,
     /// The pose the ego believes the sender had (its claim, through the ego's pose source).
     pub sender_pose: Pose2,
     /// Shared: the latest broadcast of a neighbour may be fused into several ego frames.
@@ -62,6 +66,16 @@ pub struct PerceptionState {
     pub inbox: BTreeMap<u32, Received>,
     /// As an ego: the neighbours whose data the last fused frame used.
     pub last_fused_from: Vec<u32>,
+    /// As an ego with defences: the stamps of its recent frames (a reply to any other stamp
+    /// claims a frame this ego never opened).
+    pub recent_frames: VecDeque<u64>,
+    /// As an ego with defences: the timing of messages since the last fusion that answer a
+    /// frame this ego never opened, by sender.
+    pub stray: BTreeMap<u32, Vec<Timing>>,
+    /// As an ego with defences: the latest beacon of each neighbour and when it arrived [ns].
+    pub beacons: BTreeMap<u32, (u64, Beacon)>,
+    /// As an ego with defences: the trust in each neighbour.
+    pub trust: BTreeMap<u32, TrustScore>,
 }
 
 impl PerceptionState {
