@@ -6,9 +6,20 @@ use sha2::{Digest, Sha256};
 /// Top-level sections no local product depends on: the policy and its budget, the fusion and
 /// pose settings (`[perception]`), the cooperative SLAM policy and back end (`[cslam]`), the
 /// tracker (it reads the fused detections), the preset's name (its keys show in the sections),
-/// the radio, the radio workloads, the outputs and the sweep.
-pub const NON_LOCAL_SECTIONS: [&str; 8] =
-    ["preset", "perception", "cslam", "tracking", "channel", "messages", "output", "sweep"];
+/// the radio, the radio workloads, the attacks (falsified at encoding, after the local stages)
+/// and the defences (the ego's cooperative stage), the outputs and the sweep.
+pub const NON_LOCAL_SECTIONS: [&str; 10] = [
+    "preset",
+    "perception",
+    "cslam",
+    "tracking",
+    "channel",
+    "messages",
+    "attacks",
+    "defences",
+    "output",
+    "sweep",
+];
 
 /// Hex digits of a local key.
 pub const LOCAL_KEY_HEX: usize = 16;
@@ -44,9 +55,9 @@ mod tests {
     }
 
     #[test]
-    fn policy_and_channel_do_not_change_the_key_but_sensors_and_seed_do() {
+    fn policy_channel_attacks_and_defences_do_not_change_the_key_but_sensors_and_seed_do() {
         let a = table("[sensors.lidar]\nchannels = 64\n[perception]\npolicy = \"ce\"\n");
-        let b = table("[sensors.lidar]\nchannels = 64\n[perception]\npolicy = \"full\"\n[channel]\nmodel = \"ideal\"\n");
+        let b = table("[sensors.lidar]\nchannels = 64\n[perception]\npolicy = \"full\"\n[channel]\nmodel = \"ideal\"\n[attacks.cav_e]\nkind = \"remove\"\n[defences]\nchecks = [\"time\"]\n");
         let c = table("[sensors.lidar]\nchannels = 32\n[perception]\npolicy = \"ce\"\n");
         assert_eq!(local_key(&a, 1), local_key(&b, 1));
         assert_ne!(local_key(&a, 1), local_key(&c, 1));
