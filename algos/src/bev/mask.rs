@@ -67,6 +67,41 @@ impl BinaryMask {
     }
 }
 
+/// 8-connected components of the `true` cells of a `rows` x `cols` raster (row-major), each
+/// sorted ascending, in order of their smallest cell.
+pub fn components_8(rows: usize, cols: usize, cells: &[bool]) -> Vec<Vec<u32>> {
+    let mut seen = vec![false; cells.len()];
+    let mut out = Vec::new();
+    for start in 0..cells.len() {
+        if !cells[start] || seen[start] {
+            continue;
+        }
+        seen[start] = true;
+        let mut stack = vec![start];
+        let mut comp = Vec::new();
+        while let Some(i) = stack.pop() {
+            comp.push(i as u32);
+            let (r, c) = (i / cols, i % cols);
+            for dr in -1i64..=1 {
+                for dc in -1i64..=1 {
+                    let (nr, nc) = (r as i64 + dr, c as i64 + dc);
+                    if nr < 0 || nc < 0 || nr >= rows as i64 || nc >= cols as i64 {
+                        continue;
+                    }
+                    let j = nr as usize * cols + nc as usize;
+                    if cells[j] && !seen[j] {
+                        seen[j] = true;
+                        stack.push(j);
+                    }
+                }
+            }
+        }
+        comp.sort_unstable();
+        out.push(comp);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -16,4 +16,4 @@ mod mask;
 
 pub use features::FeatureMap;
 pub use grid::BevGrid;
-pub use mask::BinaryMask;
+pub use mask::{components_8, BinaryMask};

@@ -129,38 +129,7 @@ fn candidates(map: &FeatureMap, p: &ObjectParams) -> Vec<bool> {
 /// 8-connected components of the candidate cells, each sorted ascending, in order of their
 /// smallest cell.
 pub fn candidate_components(map: &FeatureMap, params: &ObjectParams) -> Vec<Vec<u32>> {
-    let (rows, cols) = (map.grid.rows(), map.grid.cols());
-    let cand = candidates(map, params);
-    let mut seen = vec![false; cand.len()];
-    let mut out = Vec::new();
-    for start in 0..cand.len() {
-        if !cand[start] || seen[start] {
-            continue;
-        }
-        seen[start] = true;
-        let mut stack = vec![start];
-        let mut comp = Vec::new();
-        while let Some(i) = stack.pop() {
-            comp.push(i as u32);
-            let (r, c) = (i / cols, i % cols);
-            for dr in -1i64..=1 {
-                for dc in -1i64..=1 {
-                    let (nr, nc) = (r as i64 + dr, c as i64 + dc);
-                    if nr < 0 || nc < 0 || nr >= rows as i64 || nc >= cols as i64 {
-                        continue;
-                    }
-                    let j = nr as usize * cols + nc as usize;
-                    if cand[j] && !seen[j] {
-                        seen[j] = true;
-                        stack.push(j);
-                    }
-                }
-            }
-        }
-        comp.sort_unstable();
-        out.push(comp);
-    }
-    out
+    crate::bev::components_8(map.grid.rows(), map.grid.cols(), &candidates(map, params))
 }
 
 /// Point centroid of a cell (cell centre plus the mean obstacle-point offset) [m].

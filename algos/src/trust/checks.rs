@@ -277,7 +277,6 @@ pub fn objects_from_features(
         CH_BAND_FRACTION, CH_LOG_OBSTACLE, CH_OFFSET_X, CH_OFFSET_Y, CH_TALL_FRACTION,
     };
     let g = &map.grid;
-    let cols = g.cols();
     let obstacle: Vec<bool> = (0..map.num_cells())
         .map(|i| {
             let f = map.cell(i);
@@ -287,38 +286,15 @@ pub fn objects_from_features(
                 && f[CH_TALL_FRACTION] < 0.5
         })
         .collect();
-    let mut seen = vec![false; obstacle.len()];
-    let mut objects = Vec::new();
-    for start in 0..obstacle.len() {
-        if !obstacle[start] || seen[start] {
-            continue;
-        }
-        seen[start] = true;
-        let mut stack = vec![start];
-        let mut object = Vec::new();
-        while let Some(i) = stack.pop() {
-            let c = g.centre_of_index(i);
-            let f = map.cell(i);
-            let q = [c[0] + f[CH_OFFSET_X] as f64, c[1] + f[CH_OFFSET_Y] as f64];
-            object.push(sender_in_ego.transform_point(q));
-            let (r, cc) = (i / cols, i % cols);
-            for dr in [-1i64, 0, 1] {
-                for dc in [-1i64, 0, 1] {
-                    let (nr, nc) = (r as i64 + dr, cc as i64 + dc);
-                    if nr < 0 || nc < 0 || nr as usize >= g.rows() || nc as usize >= cols {
-                        continue;
-                    }
-                    let j = nr as usize * cols + nc as usize;
-                    if obstacle[j] && !seen[j] {
-                        seen[j] = true;
-                        stack.push(j);
-                    }
-                }
-            }
-        }
-        objects.push(object);
-    }
-    objects
+    let cell_point = |i: usize| {
+        let c = g.centre_of_index(i);
+        let f = map.cell(i);
+        sender_in_ego.transform_point([c[0] + f[CH_OFFSET_X] as f64, c[1] + f[CH_OFFSET_Y] as f64])
+    };
+    crate::bev::components_8(g.rows(), g.cols(), &obstacle)
+        .into_iter()
+        .map(|comp| comp.into_iter().map(|i| cell_point(i as usize)).collect())
+        .collect()
 }
 
 /// The objects of a list of boxes: each box's outline sampled every `step_m`, in the ego frame.
