@@ -4,7 +4,10 @@
 //!
 //! The same sweep with `[sensors.drift] enabled = false` must equal
 //! `tests/golden/golden_sweep_drift_off.csv`, the table of the ideal sensor from before the
-//! drift sources existed (never re-blessed: it shows that drift off changes nothing).
+//! drift sources existed. It is not re-blessed with the drift: it shows that drift off changes
+//! nothing. It is edited only for a change of another model, in the rows that model moves (the
+//! graded confidence map moved the `ce` rows; every other row is as the drift-free build wrote
+//! it).
 //!
 //! Rebless after an intended change of the models:
 //! `SLAMMOT_BLESS=1 cargo test --test golden_sweep` (then review the diff of the golden file).

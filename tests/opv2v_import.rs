@@ -1,11 +1,13 @@
-//! `[source] opv2v`: the golden test scene (2 s, 4 CAVs, `ce` policy, `icp` odometry, 802.11p)
-//! exported with `--export-opv2v` and run again from the export; the stack's results agree
-//! within the tolerances of `docs/opv2v.md`. A bad `[source]` is refused naming the file and
-//! key.
+//! `[source] opv2v`: the golden test scene (2 s, 4 CAVs, `ce` policy, `icp` odometry) exported
+//! with `--export-opv2v` and run again from the export; the stack's results agree within the
+//! tolerances of `docs/opv2v.md`. Both runs use the ideal radio: the import has no buildings to
+//! shadow links, so on 802.11p other messages would arrive, which is not what the round trip
+//! tests. A bad `[source]` is refused naming the file and key.
 
 use slammot::run::{run, RunOptions};
 use slammot::scenario::{load_scenario, parse_scenario};
 use slammot::sweep::{MetricValue, Metrics};
+use slammot_channel::config::ModelKind;
 use std::path::{Path, PathBuf};
 
 type TestResult = Result<(), Box<dyn std::error::Error>>;
@@ -56,7 +58,8 @@ fn detections(dir: &Path) -> Result<Vec<Vec<f64>>, Box<dyn std::error::Error>> {
 #[test]
 fn an_exported_scene_runs_again_with_the_same_results() -> TestResult {
     let tmp = tempfile::tempdir()?;
-    let scn = load_scenario(&golden())?;
+    let mut scn = load_scenario(&golden())?;
+    scn.channel.model = ModelKind::Ideal;
     let opts = RunOptions {
         export_opv2v: Some(tmp.path().join("export")),
         out_dir: Some(tmp.path().join("simulated")),
@@ -65,7 +68,8 @@ fn an_exported_scene_runs_again_with_the_same_results() -> TestResult {
     let simulated = run(&scn, &opts)?.metrics;
     let file = tmp.path().join("import.toml");
     std::fs::write(&file, import_text("export/golden_sweep")?)?;
-    let imported_scn = load_scenario(&file)?;
+    let mut imported_scn = load_scenario(&file)?;
+    imported_scn.channel.model = ModelKind::Ideal;
     assert_eq!(imported_scn.world.lanes.len(), 0);
     let cavs = |s: &slammot::scenario::Scenario| -> Vec<String> {
         s.traffic.vehicles.iter().filter(|v| v.is_cav).map(|v| v.name.clone()).collect()

@@ -133,4 +133,41 @@ fn dense_features_do_not_fit_80211p_but_sparse_ones_do() {
     let rx = must(&ce, "features_messages_received", seed);
     let tx = must(&ce, "features_messages_offered", seed);
     assert!(rx >= 0.9 * tx, "seed {seed}: ce features {rx} received of {tx} sent to the ego");
+    // CommVol offered and delivered: full's maps are offered to the ego but none arrives; ce's
+    // sparse maps mostly arrive, never more than was offered.
+    let full_offered = must(&full, "comm_ego_bytes_per_frame", seed);
+    let full_delivered = must(&full, "comm_ego_delivered_bytes_per_frame", seed);
+    assert!(full_offered > 1e6, "seed {seed}: full offered {full_offered} B/frame");
+    assert_eq!(full_delivered, 0.0, "seed {seed}: full delivered {full_delivered} B/frame");
+    let log2 = num(&full, "commvol_ego_delivered_log2");
+    assert!(log2.is_none_or(f64::is_nan), "seed {seed}: log2 of 0 bytes is {log2:?}");
+    let ce_offered = must(&ce, "comm_ego_bytes_per_frame", seed);
+    let ce_delivered = must(&ce, "comm_ego_delivered_bytes_per_frame", seed);
+    assert!(
+        ce_delivered <= ce_offered && ce_delivered >= 0.8 * ce_offered,
+        "seed {seed}: ce delivered {ce_delivered} of {ce_offered} B/frame"
+    );
+}
+
+#[test]
+fn on_the_ideal_radio_every_offered_byte_is_delivered() {
+    // The ideal radio loses nothing and reaches every CAV, so the two readings of CommVol agree
+    // on every link, for a broadcast policy and for a handshake one.
+    let seed = 1;
+    for policy in ["where2comm", "ce"] {
+        let m = run_with(2.0, &policy_on(policy, "ideal"), seed);
+        for (offered, delivered) in [
+            ("comm_ego_bytes_per_frame", "comm_ego_delivered_bytes_per_frame"),
+            ("comm_all_links_bytes_per_frame", "comm_all_links_delivered_bytes_per_frame"),
+            (
+                "comm_opv2v_equiv_all_links_bytes_per_frame",
+                "comm_opv2v_equiv_all_links_delivered_bytes_per_frame",
+            ),
+        ] {
+            let (o, d) = (must(&m, offered, seed), must(&m, delivered, seed));
+            assert!(o > 0.0, "{policy}: {offered} is 0");
+            // A message sent in the last frame may arrive after the run's end.
+            assert!((o - d).abs() <= 0.02 * o, "{policy}: {offered} {o} vs {delivered} {d}");
+        }
+    }
 }

@@ -39,7 +39,11 @@ selection_policy_conformance!(full_zero, Full { params: FullParams { budget: 0.0
 selection_policy_conformance!(where2comm, Where2comm::default());
 selection_policy_conformance!(
     where2comm_capped,
-    Where2comm { params: Where2commParams { budget: 0.0, max_cells: 50 } }
+    Where2comm { params: Where2commParams { budget: 0.0, max_cells: 50, whole_objects: false } }
+);
+selection_policy_conformance!(
+    where2comm_capped_objects,
+    Where2comm { params: Where2commParams { budget: 0.0, max_cells: 50, whole_objects: true } }
 );
 selection_policy_conformance!(when2com, When2com::default());
 selection_policy_conformance!(when2com_zero, When2com { params: When2comParams { budget: 0.0 } });

@@ -5,7 +5,7 @@ use super::section::{from_section, SectionError};
 use serde::{Deserialize, Serialize};
 use slammot_algos::localization::{PoseNoise, PoseSourceKind};
 use slammot_algos::perception::fusion::FusionMode;
-use slammot_algos::perception::selection::PolicyKind;
+use slammot_algos::perception::selection::{PolicyKind, PolicyOptions};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -15,6 +15,13 @@ pub struct PerceptionConfig {
     /// The policy's budget knob (threshold, top-k or rate; see the policy); absent: the
     /// policy's default (filled in when the section is validated).
     pub budget: Option<f64>,
+    /// `ce` only: f1's budget, the most neighbours selected in a frame (those whose dynamic masks
+    /// add the most cells to the ego's first); absent: every neighbour that passes f1.
+    pub max_neighbours: Option<usize>,
+    /// `where2comm`, `ce` and `pr-selected`: what f2's threshold chooses. `whole-objects` (the
+    /// default): every observed cell of each object (confidence component) that has a cell above
+    /// the threshold; `cells`: only the cells above it.
+    pub cell_selection: Option<CellSelection>,
     /// Feature fusion (registry: [`FusionMode`]): `attention`, `max` or `mean`.
     pub fusion: FusionMode,
     /// Pose source of every CAV (registry: [`PoseSourceKind`]): `perfect` (alias `oracle`),
@@ -39,11 +46,21 @@ pub struct PerceptionConfig {
     pub pr_selected: Vec<String>,
 }
 
+/// What f2's threshold chooses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CellSelection {
+    WholeObjects,
+    Cells,
+}
+
 impl Default for PerceptionConfig {
     fn default() -> Self {
         Self {
             policy: PolicyKind::None,
             budget: None,
+            max_neighbours: None,
+            cell_selection: None,
             fusion: FusionMode::Attention,
             pose: PoseSourceKind::Perfect,
             pose_sigma_xy_m: 0.2,
@@ -80,6 +97,37 @@ impl PerceptionConfig {
                 ));
             }
         }
+        if c.budget.is_some() && matches!(c.policy, PolicyKind::None | PolicyKind::Full) {
+            return Err(SectionError::new(
+                "perception.budget",
+                format!(
+                    "policy \"{}\" has no budget (\"full\" broadcasts: every neighbour in \
+                     range sends its whole map); the policies with one: early, late, when2com, \
+                     who2com, where2comm, ce, pr-selected",
+                    c.policy.name()
+                ),
+            ));
+        }
+        if c.max_neighbours.is_some() && c.policy != PolicyKind::Ce {
+            return Err(SectionError::new(
+                "perception.max_neighbours",
+                format!(
+                    "only policy \"ce\" has f1's neighbour limit (policy is \"{}\")",
+                    c.policy.name()
+                ),
+            ));
+        }
+        let with_f2 = [PolicyKind::Where2comm, PolicyKind::Ce, PolicyKind::PrSelected];
+        if c.cell_selection.is_some() && !with_f2.contains(&c.policy) {
+            return Err(SectionError::new(
+                "perception.cell_selection",
+                format!(
+                    "only policies \"where2comm\", \"ce\" and \"pr-selected\" choose cells \
+                     (policy is \"{}\")",
+                    c.policy.name()
+                ),
+            ));
+        }
         let mut c = c;
         c.budget = c.budget.or_else(|| c.policy.default_budget());
         non_negative("pose_sigma_xy_m", c.pose_sigma_xy_m)?;
@@ -104,6 +152,14 @@ impl PerceptionConfig {
             ));
         }
         Ok(c)
+    }
+
+    /// The policy's knobs beside its budget.
+    pub fn policy_options(&self) -> PolicyOptions {
+        PolicyOptions {
+            max_neighbours: self.max_neighbours,
+            whole_objects: self.cell_selection != Some(CellSelection::Cells),
+        }
     }
 
     pub fn pose_noise(&self) -> PoseNoise {

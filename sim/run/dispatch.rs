@@ -45,16 +45,16 @@ impl Sim<'_> {
     pub fn carry_out(&mut self, ctx: &mut Ctx<'_>, cav: usize, out: StackOutput) {
         let now = ctx.now();
         for o in out.messages {
-            let n = self.send(now, cav, o.to.map(|t| t as usize), o.kind, o.stamp_ns, &o.payload);
-            let from = cav as u32;
-            let to: Vec<u32> = match o.to {
-                Some(t) => vec![t],
-                None => (0..self.cavs.len() as u32).filter(|&c| c != from).collect(),
-            };
+            let (n, msg) =
+                self.send(now, cav, o.to.map(|t| t as usize), o.kind, o.stamp_ns, &o.payload);
             // Perception's communication volume counts perception messages only; the SLAM
-            // kinds have their own byte counts.
+            // kinds have their own byte counts. A broadcast is offered to the CAVs in range.
             if !o.kind.is_slam() {
-                self.eval.sent(now.0, from, &to, n, o.cells);
+                let to: Vec<u32> = match o.to {
+                    Some(t) => vec![t],
+                    None => self.cavs_in_range(cav, now).into_iter().map(|c| c as u32).collect(),
+                };
+                self.eval.sent(msg, now.0, cav as u32, &to, n, o.cells);
             }
         }
         for (at_ns, timer) in out.timers {

@@ -19,6 +19,7 @@ use crate::sweep::Metrics;
 use crate::vehicle::{build_stacks, CavSpec, VehicleStack};
 use crate::world::World;
 use rand::Rng;
+use slammot_channel::config::ModelKind;
 use slammot_channel::{ChannelEvent, Medium};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -338,6 +339,7 @@ impl<'a> Sim<'a> {
                 let (ok, what) = match crate::protocol::decode(&payload) {
                     Ok(env) => {
                         self.outcomes.delivered(msg.0, tag, latency_ns, payload.len());
+                        self.eval.delivered(msg.0, t_ns, src, receiver, payload.len());
                         let mut ctx = Context::new(SimTime(t_ns), queue);
                         let verdict = self.deliver(&mut ctx, receiver as usize, &env);
                         (true, format!("ok {} {verdict}", env.kind.name()))
@@ -412,13 +414,25 @@ impl<'a> Sim<'a> {
 
     /// Other CAVs within the configured communication range of `cav` at `t`.
     pub fn receivers_in_range(&self, cav: usize, t: SimTime) -> u64 {
+        self.cavs_within(cav, t, self.scn.channel.range_m).len() as u64
+    }
+
+    /// The CAVs a broadcast of `cav` at `t` is offered to: those within the channel's range, or
+    /// on the `ideal` radio without its range gate every CAV present (it reaches them all).
+    pub fn cavs_in_range(&self, cav: usize, t: SimTime) -> Vec<usize> {
+        let ch = &self.scn.channel;
+        let unbounded = ch.model == ModelKind::Ideal && !ch.ideal.apply_range_gate;
+        self.cavs_within(cav, t, if unbounded { f64::INFINITY } else { ch.range_m })
+    }
+
+    /// The other CAVs present at `t` within `range_m` of `cav`, ascending.
+    fn cavs_within(&self, cav: usize, t: SimTime, range_m: f64) -> Vec<usize> {
         let pos = |c: usize| self.world.state(self.cavs[c].vehicle, t).map(|s| s.pose);
-        let Some(me) = pos(cav) else { return 0 };
+        let Some(me) = pos(cav) else { return Vec::new() };
         (0..self.cavs.len())
             .filter(|&c| c != cav)
-            .filter_map(pos)
-            .filter(|p| (p.x_m - me.x_m).hypot(p.y_m - me.y_m) <= self.scn.channel.range_m)
-            .count() as u64
+            .filter(|&c| pos(c).is_some_and(|p| (p.x_m - me.x_m).hypot(p.y_m - me.y_m) <= range_m))
+            .collect()
     }
 }
 

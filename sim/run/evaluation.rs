@@ -1,10 +1,13 @@
 //! What the perception stack is judged by: detections of every ego frame against ground truth
 //! (AP by the OpenCOOD convention), the bytes of every perception message by link and frame
-//! (CommVol in every convention), and how many neighbours were fused per ego frame.
+//! (CommVol in every convention, offered and delivered), and how many neighbours were fused per
+//! ego frame.
 
 use crate::sweep::Metrics;
 use slammot_algos::{OrientedBox, Pose2};
-use slammot_reports::metrics::comm::{comm_volume, CommFrame, LinkTransfer};
+use slammot_reports::metrics::comm::{
+    comm_volume, mean_over_egos, CommFrame, LinkTransfer, Reading,
+};
 use slammot_reports::metrics::detection::{
     evaluate_detection, DetectionParams, FrameBoxes, GtBox, ScoredBox,
 };
@@ -24,29 +27,45 @@ pub struct EvaluatedFrame {
 #[derive(Debug, Default)]
 pub struct Evaluation {
     pub frames: Vec<EvaluatedFrame>,
-    /// frame index -> transfers (one per receiving link).
-    comm: BTreeMap<u32, Vec<LinkTransfer>>,
+    /// frame index -> transfers handed to the radio (one per link to a CAV in range).
+    offered: BTreeMap<u32, Vec<LinkTransfer>>,
+    /// frame index (of the arrival) -> transfers received (one per receiving CAV).
+    delivered: BTreeMap<u32, Vec<LinkTransfer>>,
+    /// Every perception message sent: radio message id -> OPV2V shared-map cells it carries
+    /// (kept for all its deliveries; a broadcast arrives once per receiver).
+    sent_cells: BTreeMap<u64, u64>,
     frame_period_ns: u64,
     pub egos: Vec<u32>,
 }
-
-/// Our 0.4 m cells per OPV2V shared-map cell (0.8 m, half resolution): 2 x 2.
-pub const CELLS_PER_OPV2V_CELL: u64 = 4;
 
 impl Evaluation {
     pub fn new(frame_period_ns: u64, egos: Vec<u32>) -> Self {
         Self { frame_period_ns: frame_period_ns.max(1), egos, ..Self::default() }
     }
 
-    /// A perception message handed to the radio at `t_ns`; `to` lists the CAVs it is meant
-    /// for (every other CAV for a broadcast).
-    pub fn sent(&mut self, t_ns: u64, from: u32, to: &[u32], bytes: usize, cells: u64) {
-        let frame = (t_ns / self.frame_period_ns) as u32;
-        let list = self.comm.entry(frame).or_default();
+    fn frame_of(&self, t_ns: u64) -> u32 {
+        (t_ns / self.frame_period_ns) as u32
+    }
+
+    /// A perception message (radio id `msg`) handed to the radio at `t_ns`; `to` lists the CAVs
+    /// it is offered to (the addressee, or for a broadcast every CAV in range). `cells`: the
+    /// OPV2V shared-map cells it carries.
+    pub fn sent(&mut self, msg: u64, t_ns: u64, from: u32, to: &[u32], bytes: usize, cells: u64) {
+        let frame = self.frame_of(t_ns);
+        let list = self.offered.entry(frame).or_default();
         for &t in to {
-            let cells_sent = cells.div_ceil(CELLS_PER_OPV2V_CELL);
-            list.push(LinkTransfer { from, to: t, bytes: bytes as u64, cells_sent });
+            list.push(LinkTransfer { from, to: t, bytes: bytes as u64, cells_sent: cells });
         }
+        self.sent_cells.insert(msg, cells);
+    }
+
+    /// Radio message `msg` of `bytes` arrived at `to` at `t_ns` (counted only when it is a
+    /// perception message this evaluation saw sent).
+    pub fn delivered(&mut self, msg: u64, t_ns: u64, from: u32, to: u32, bytes: usize) {
+        let Some(&cells) = self.sent_cells.get(&msg) else { return };
+        let frame = self.frame_of(t_ns);
+        let t = LinkTransfer { from, to, bytes: bytes as u64, cells_sent: cells };
+        self.delivered.entry(frame).or_default().push(t);
     }
 
     pub fn frame(
@@ -69,9 +88,10 @@ impl Evaluation {
         self.frames.push(EvaluatedFrame { ego, stamp_ns, boxes, fused_from });
     }
 
-    /// `(time [s], bytes)` of perception messages sent to `ego`, one point per frame with traffic.
+    /// `(time [s], bytes)` of perception messages offered to `ego`, one point per frame with
+    /// traffic.
     pub fn ego_bytes_over_time(&self, ego: u32) -> Vec<(f64, f64)> {
-        self.comm
+        self.offered
             .iter()
             .map(|(f, ts)| {
                 let b: u64 = ts.iter().filter(|t| t.to == ego).map(|t| t.bytes).sum();
@@ -91,27 +111,19 @@ impl Evaluation {
         let fused: usize = self.frames.iter().map(|f| f.fused_from.len()).sum();
         let n = self.frames.len().max(1) as f64;
         m.insert("fused_neighbours_per_frame", fused as f64 / n);
-        let frames: Vec<CommFrame> = (0..=last_frame)
-            .map(|f| CommFrame {
-                frame: f,
-                transfers: self.comm.get(&f).cloned().unwrap_or_default(),
-            })
-            .collect();
-        let mut sums: BTreeMap<&'static str, (f64, usize)> = BTreeMap::new();
-        for &ego in &self.egos {
-            for (name, v) in comm_volume(&frames, ego).named_values() {
-                let e = sums.entry(name).or_default();
-                if let Some(v) = v {
-                    e.0 += v;
-                    e.1 += 1;
-                }
+        for (reading, by_frame) in
+            [(Reading::Offered, &self.offered), (Reading::Delivered, &self.delivered)]
+        {
+            let frames: Vec<CommFrame> = (0..=last_frame)
+                .map(|f| CommFrame {
+                    frame: f,
+                    transfers: by_frame.get(&f).cloned().unwrap_or_default(),
+                })
+                .collect();
+            let per_ego: Vec<_> = self.egos.iter().map(|&e| comm_volume(&frames, e)).collect();
+            for (name, v) in mean_over_egos(&per_ego).named_values(reading) {
+                m.insert(name, v.unwrap_or(f64::NAN));
             }
-        }
-        for (name, (sum, count)) in sums {
-            m.insert(
-                name,
-                if count == self.egos.len() && count > 0 { sum / count as f64 } else { f64::NAN },
-            );
         }
     }
 }

@@ -17,7 +17,8 @@ use slammot_channel::Destination;
 use std::sync::Arc;
 
 impl Sim<'_> {
-    /// Wraps `payload` in the envelope and hands it to the radio.
+    /// Wraps `payload` in the envelope and hands it to the radio; returns its encoded size
+    /// [bytes] and the radio's message id.
     pub fn send(
         &mut self,
         now: SimTime,
@@ -26,7 +27,7 @@ impl Sim<'_> {
         kind: MessageKind,
         stamp_ns: u64,
         payload: &[u8],
-    ) -> usize {
+    ) -> (usize, u64) {
         let seq = self.cavs[cav].next_seq();
         let bytes = protocol::encode(kind, cav as u32, seq, stamp_ns, payload);
         let n = bytes.len();
@@ -35,7 +36,7 @@ impl Sim<'_> {
         let expected = if to.is_some() { 1 } else { self.receivers_in_range(cav, now) };
         let id = self.medium.send(now.0, cav as u32, dst, Arc::new(bytes), ac, kind as u64);
         self.outcomes.sent(id.0, kind as u64, expected, n);
-        n
+        (n, id.0)
     }
 
     pub fn on_beacon(&mut self, ctx: &mut Ctx<'_>, now: SimTime, cav: usize) {

@@ -77,7 +77,7 @@ pub fn build_stacks(
                     id,
                     is_ego: all || cfg.egos.contains(&c.name),
                     cfg: cfg.clone(),
-                    policy: cfg.policy.build(cfg.budget, pr.clone()),
+                    policy: cfg.policy.build_with(cfg.budget, pr.clone(), cfg.policy_options()),
                     detector: detector.clone(),
                     fusion: cfg.fusion.build(),
                     sensor_height_m: scn.sensors.lidar.mount_height_m,

@@ -74,7 +74,8 @@ pub struct Outgoing {
     /// The sensor time the content refers to [ns].
     pub stamp_ns: u64,
     pub payload: Vec<u8>,
-    /// Feature cells carried (for the OPV2V-equivalent volume).
+    /// OPV2V shared-map cells (1.6 m) the carried feature cells cover, each once (for the
+    /// OPV2V-equivalent volume).
     pub cells: u64,
 }
 

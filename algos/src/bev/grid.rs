@@ -33,6 +33,12 @@ impl BevGrid {
         Self { cell_m: 0.4, x_min_m: -140.8, x_max_m: 140.8, y_min_m: -38.4, y_max_m: 38.4 }
     }
 
+    /// OPV2V's shared feature map (what the OPV2V papers' CoBEVT and Where2comm send): 1.6 m
+    /// cells over the same area as [`Self::opv2v`], 48 x 176.
+    pub fn opv2v_shared_features() -> Self {
+        Self { cell_m: 1.6, ..Self::opv2v() }
+    }
+
     /// Square simulator grid: 0.4 m cells, x and y in [-51.2, 51.2] (256 x 256).
     pub fn square_51_2m() -> Self {
         Self { cell_m: 0.4, x_min_m: -51.2, x_max_m: 51.2, y_min_m: -51.2, y_max_m: 51.2 }
@@ -81,6 +87,24 @@ impl BevGrid {
         let cols = self.cols().max(1);
         self.cell_centre(idx / cols, idx % cols)
     }
+
+    /// How many cells of `target` (a grid in the same frame) hold the centre of at least one of
+    /// `cells` (flat indices of this grid; indices outside it are ignored). Each target cell
+    /// counts once, however many of ours fall in it; centres outside `target` count nothing.
+    pub fn covered_cells(&self, target: &BevGrid, cells: impl IntoIterator<Item = usize>) -> u64 {
+        let mut hit = vec![false; target.num_cells()];
+        let mut count = 0u64;
+        for i in cells.into_iter().filter(|i| *i < self.num_cells()) {
+            let [x, y] = self.centre_of_index(i);
+            if let Some(t) = target.index_of(x, y) {
+                if !hit[t] {
+                    hit[t] = true;
+                    count += 1;
+                }
+            }
+        }
+        count
+    }
 }
 
 #[cfg(test)]
@@ -93,6 +117,22 @@ mod tests {
         assert_eq!((g.rows(), g.cols()), (192, 704));
         let s = BevGrid::square_51_2m();
         assert_eq!((s.rows(), s.cols()), (256, 256));
+    }
+
+    #[test]
+    fn covered_cells_count_each_target_cell_once() {
+        let ours = BevGrid::square_51_2m();
+        let shared = BevGrid::opv2v_shared_features();
+        assert_eq!((shared.rows(), shared.cols()), (48, 176));
+        // A 4 x 4 block of 0.4 m cells aligned with one 1.6 m cell covers exactly that one.
+        let block = (0..4).flat_map(|r| (0..4).map(move |c| (128 + r) * 256 + 128 + c));
+        assert_eq!(ours.covered_cells(&shared, block), 1);
+        // Four scattered cells, 2 m apart, cover four: the old 0.8 m / 4 rule gave one.
+        let scattered = (0..4).map(|k| 128 * 256 + 128 + 5 * k);
+        assert_eq!(ours.covered_cells(&shared, scattered), 4);
+        // The whole square grid: 64 x 64 cells of 1.6 m, clipped to the shared map's 48 rows.
+        assert_eq!(ours.covered_cells(&shared, 0..ours.num_cells()), 64 * 48);
+        assert_eq!(ours.covered_cells(&shared, [usize::MAX]), 0);
     }
 
     #[test]

@@ -38,6 +38,9 @@ pub struct LinePlot {
     pub markers: bool,
     /// Label the y axis at whole numbers only (counts).
     pub integer_y: bool,
+    /// Horizontal reference lines `(label, y)` across the whole x range, dashed (e.g. the
+    /// single-vehicle `none`, which has no CommVol to place it on the x axis).
+    pub references: Vec<(String, f64)>,
 }
 
 impl LinePlot {
@@ -51,6 +54,7 @@ impl LinePlot {
             spread: SpreadStyle::Band,
             markers: true,
             integer_y: false,
+            references: Vec::new(),
         }
     }
 
@@ -66,6 +70,9 @@ impl LinePlot {
         }
         if x.0 > x.1 {
             return Err(PlotError::NoData(format!("no finite point in {:?}", self.title)));
+        }
+        for (_, r) in self.references.iter().filter(|r| r.1.is_finite()) {
+            y = (y.0.min(*r), y.1.max(*r));
         }
         Ok([pad(x), pad(y)])
     }
@@ -178,6 +185,15 @@ impl Drawable for LinePlot {
                     .map_err(draw_err)?;
             }
         }
+        for (k, (label, y)) in self.references.iter().filter(|r| r.1.is_finite()).enumerate() {
+            let color = palette(self.series.len() + k);
+            let style = color.stroke_width(2);
+            chart
+                .draw_series(DashedLineSeries::new([(x0, *y), (x1, *y)], 10, 6, style))
+                .map_err(draw_err)?
+                .label(label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+        }
         chart
             .configure_series_labels()
             .position(SeriesLabelPosition::UpperLeft)
@@ -199,8 +215,21 @@ pub fn plot_tradeoff(
     series: &[Series],
     out_stem: &Path,
 ) -> Result<Vec<PathBuf>, PlotError> {
+    plot_tradeoff_with_references(title, x_label, y_label, series, &[], out_stem)
+}
+
+/// [`plot_tradeoff`] with horizontal reference lines `(label, y)`.
+pub fn plot_tradeoff_with_references(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    references: &[(String, f64)],
+    out_stem: &Path,
+) -> Result<Vec<PathBuf>, PlotError> {
     let plot = LinePlot {
         spread: SpreadStyle::ErrorBars,
+        references: references.to_vec(),
         ..LinePlot::new(title, x_label, y_label, series.to_vec())
     };
     render(&plot, out_stem)

@@ -122,7 +122,18 @@ fn plot_from_csv_groups_skips_and_names_columns() {
         Some("policy"),
         &d.path().join("p"),
     ));
-    assert_eq!((s.rows_used, s.rows_skipped), (4, 3));
+    // full's rows without x are skipped; none (never an x) is a reference line at its mean.
+    assert_eq!((s.rows_used, s.rows_skipped), (4, 2));
+    assert_eq!(s.references, vec![("policy=none (no commvol_ego_log2)".to_string(), 0.40)]);
+    assert_eq!(
+        axis_label("commvol_ego_delivered_log2"),
+        "commvol_ego_delivered_log2: log2 bytes per frame to the ego, delivered"
+    );
+    assert_eq!(
+        axis_label("commvol_all_links_log2").split(": ").nth(1),
+        Some("log2 bytes per frame on all links, offered")
+    );
+    assert_eq!(axis_label("ap_50"), "ap_50");
     check_outputs(&s.files, (960, 640));
     match plot_from_csv(&csv, "bytes", "ap_50", None, &d.path().join("q")) {
         Err(PlotError::UnknownColumn { column, valid }) => {

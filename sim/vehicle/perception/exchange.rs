@@ -10,7 +10,7 @@ use slammot_algos::codec;
 use slammot_algos::localization::PoseSource;
 use slammot_algos::perception::fusion::{warp_mask, warp_values};
 use slammot_algos::perception::selection::{Candidate, EgoView, NeighbourView, Payload, Reply};
-use slammot_algos::perception::{BinaryMask, Detection, NUM_CHANNELS};
+use slammot_algos::perception::{BevGrid, BinaryMask, Detection, FeatureMap, NUM_CHANNELS};
 use slammot_algos::{OrientedBox, Pose2};
 
 /// Requests older than this are forgotten [ns].
@@ -18,6 +18,12 @@ const REQUEST_MEMORY_NS: u64 = 1_000_000_000;
 
 /// Largest vehicle length or width a reply may claim [m].
 const MAX_VEHICLE_SIZE_M: f32 = 30.0;
+
+/// The OPV2V shared-map cells (1.6 m, in the sender's frame) that the listed cells of `map`
+/// cover, for the OPV2V-equivalent volume.
+fn opv2v_cells(map: &FeatureMap, cells: impl IntoIterator<Item = usize>) -> u64 {
+    map.grid.covered_cells(&BevGrid::opv2v_shared_features(), cells)
+}
 
 impl CooperativePerception {
     /// A message of this CAV, its prefix as an attacker falsifies it (when this CAV attacks).
@@ -129,19 +135,18 @@ impl CooperativePerception {
                     }
                     None => codec::encode_full_features(&fe.features),
                 };
-                (MessageKind::Features, body, fe.features.num_cells() as u64)
+                let all = 0..fe.features.num_cells();
+                (MessageKind::Features, body, opv2v_cells(&fe.features, all))
             }
             Payload::SparseFeatures { cells } => {
                 let m = fe.features.select_cells(cells);
-                let (m, n) = match attack {
-                    Some(a) => {
-                        let m = a.features(f, m, ego);
-                        let n = m.present_count();
-                        (m, n)
-                    }
-                    None => (m, cells.len()),
+                let m = match attack {
+                    Some(a) => a.features(f, m, ego),
+                    None => m,
                 };
-                (MessageKind::Features, codec::encode_sparse_features(&m), n as u64)
+                let present = (m.present.iter().enumerate()).filter(|(_, p)| **p).map(|(i, _)| i);
+                let n = opv2v_cells(&m, present);
+                (MessageKind::Features, codec::encode_sparse_features(&m), n)
             }
         };
         Some(self.out(to, kind, prefix, &body, cells))

@@ -30,6 +30,8 @@ pub struct AttentionParams {
     pub context_weight: f64,
     /// Half window K of the axial pooling [cells]; 8 cells = 3.2 m, about a car length.
     pub window_cells: usize,
+    /// The agents' confidence maps, flat per cluster: an agent's weight on a cell is its
+    /// vehicle-likeness there, not the cell's place within the car.
     pub confidence: ConfidenceParams,
 }
 
@@ -39,7 +41,7 @@ impl Default for AttentionParams {
             temperature: 0.1,
             context_weight: 0.5,
             window_cells: 8,
-            confidence: ConfidenceParams::default(),
+            confidence: ConfidenceParams::flat(),
         }
     }
 }

@@ -113,9 +113,11 @@ impl SelectionPolicy for Who2com {
 /// selected when `1 - IoU >= min_complementarity` (low overlap: its objects are not those the
 /// ego already sees) and it marks at least `min_new_cells` dynamic cells the ego does not
 /// (1 - IoU alone is also high when the neighbour sees less than the ego). At most
-/// `max_neighbours`, most complementary first.
+/// `max_neighbours` (f1's budget), those that add the most dynamic cells first (ties: the lower
+/// IoU, then the candidates' order).
 ///
-/// f2 (neighbour side): M = cells with C_n . N_e > `budget`, best `max_cells` at most.
+/// f2 (neighbour side): M = cells with C_n . N_e > `budget`, best `max_cells` at most, grown to
+/// whole objects when `whole_objects` (see [`super::top_objects`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CeParams {
     /// Threshold of f2 on C_n . N_e. Default 0.2 (the dynamic-mask threshold).
@@ -126,6 +128,8 @@ pub struct CeParams {
     pub min_new_cells: usize,
     pub max_neighbours: usize,
     pub max_cells: usize,
+    /// Default true.
+    pub whole_objects: bool,
 }
 
 impl Default for CeParams {
@@ -136,6 +140,7 @@ impl Default for CeParams {
             min_new_cells: 20,
             max_neighbours: usize::MAX,
             max_cells: usize::MAX,
+            whole_objects: true,
         }
     }
 }
@@ -147,12 +152,17 @@ pub struct Ce {
 }
 
 impl Ce {
-    /// f1 for one neighbour mask (in the ego grid): the complementarity 1 - IoU when selected.
-    pub fn decide(&self, ego: &EgoView, dn: &crate::perception::BinaryMask) -> Option<f64> {
+    /// f1 for one neighbour mask (in the ego grid): when selected, the dynamic cells it adds
+    /// and its complementarity 1 - IoU.
+    pub fn decide(
+        &self,
+        ego: &EgoView,
+        dn: &crate::perception::BinaryMask,
+    ) -> Option<(usize, f64)> {
         let (iou, new_cells) = complementarity(ego.dynamic, dn);
         let v = 1.0 - iou;
         (v >= self.params.min_complementarity && new_cells >= self.params.min_new_cells)
-            .then_some(v)
+            .then_some((new_cells, v))
     }
 }
 
@@ -167,7 +177,7 @@ impl SelectionPolicy for Ce {
         Some(Reply::DynamicMask(nb.dynamic.clone()))
     }
     fn select(&self, ego: &EgoView, c: &[Candidate]) -> Vec<AgentId> {
-        let mut scored: Vec<(f64, usize)> = c
+        let mut scored: Vec<((usize, f64), usize)> = c
             .iter()
             .enumerate()
             .filter_map(|(i, c)| match &c.reply {
@@ -175,14 +185,16 @@ impl SelectionPolicy for Ce {
                 _ => None,
             })
             .collect();
-        scored.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        scored.sort_by(|a, b| {
+            (b.0 .0.cmp(&a.0 .0)).then(b.0 .1.total_cmp(&a.0 .1)).then(a.1.cmp(&b.1))
+        });
         scored.truncate(self.params.max_neighbours);
         let mut keep: Vec<usize> = scored.into_iter().map(|(_, i)| i).collect();
         keep.sort_unstable();
         keep.into_iter().map(|i| c[i].id).collect()
     }
     fn payload(&self, nb: &NeighbourView) -> Payload {
-        Payload::SparseFeatures { cells: ce_cells(nb, self.params.budget, self.params.max_cells) }
+        Payload::SparseFeatures { cells: ce_cells(nb, &self.params) }
     }
 }
 
@@ -216,6 +228,27 @@ mod tests {
         assert_eq!(Ce::default().select(&ego, &candidates), vec![2]);
         let strict = Ce { params: CeParams { min_complementarity: 0.6, ..Default::default() } };
         assert!(strict.select(&ego, &candidates).is_empty());
+    }
+
+    #[test]
+    fn ce_f1_budget_keeps_the_neighbours_that_add_most() {
+        let grid = BevGrid::square_51_2m();
+        let ego_d = mask(&grid, 0..40);
+        let (conf, req) = (vec![0.0; grid.num_cells()], vec![1.0; grid.num_cells()]);
+        let ego = EgoView { grid: &grid, confidence: &conf, dynamic: &ego_d, request: &req };
+        let cand = |id, m: BinaryMask| Candidate { id, reply: Some(Reply::DynamicMask(m)) };
+        // Adds 30 cells at IoU 0 / adds 80 at IoU 40/120 / adds 50 at IoU 0.
+        let candidates = [
+            cand(1, mask(&grid, 1000..1030)),
+            cand(2, mask(&grid, (0..40).chain(2000..2080))),
+            cand(3, mask(&grid, 3000..3050)),
+        ];
+        let all = Ce::default().select(&ego, &candidates);
+        assert_eq!(all, vec![1, 2, 3]);
+        let one = Ce { params: CeParams { max_neighbours: 1, ..Default::default() } };
+        assert_eq!(one.select(&ego, &candidates), vec![2]);
+        let two = Ce { params: CeParams { max_neighbours: 2, ..Default::default() } };
+        assert_eq!(two.select(&ego, &candidates), vec![2, 3]);
     }
 
     #[test]

@@ -15,8 +15,9 @@
 //! none       : (nothing)
 //! early      : n -> E  raw points (every k-th point, k = round(1 / budget))
 //! late       : n -> E  boxes with score >= budget
-//! full       : n -> E  full feature map (first `budget` neighbours in the caller's order)
-//! where2comm : n -> E  sparse features, cells with C_n > budget (top max_cells)
+//! full       : n -> E  full feature map (a broadcast: every neighbour, no budget)
+//! where2comm : n -> E  sparse features, cells with C_n > budget (top max_cells), grown to
+//!                      whole objects (default)
 //! when2com   : E -> n  request map N_e (quantized, sparse where C_e = 0)
 //!              n -> E  matching score s_n = sum(C_n * N_e) / sum(C_n)
 //!              E -> S  select, S = { n : s_n >= budget }
@@ -26,7 +27,8 @@
 //!              n -> E  dynamic mask D_n (bit-packed or run-length)
 //!              E       warps D_n, V_n = f1(|D_e & D_n| / |D_e | D_n|)
 //!              E -> S  select
-//!              S -> E  sparse features M . F_n, M = f2(C_n . N_e) (cells > budget)
+//!              S -> E  sparse features M . F_n, M = f2(C_n . N_e) (cells > budget, grown
+//!                      to whole objects by default)
 //! pr-selected: E -> S  select + request map N_e (S chosen outside, e.g. by place recognition)
 //!              S -> E  sparse features M . F_n, M = f2(C_n . N_e)
 //! ```
@@ -36,13 +38,13 @@ mod handshake;
 mod policies;
 mod registry;
 
-pub use cells::{complementarity, match_score, top_cells};
+pub use cells::{complementarity, match_score, top_cells, top_objects};
 pub use handshake::{Ce, CeParams, When2com, When2comParams, Who2com, Who2comParams};
 pub use policies::{
     Early, EarlyParams, Full, FullParams, Late, LateParams, NoCooperation, PrSelected,
     PrSelectedParams, Where2comm, Where2commParams,
 };
-pub use registry::PolicyKind;
+pub use registry::{PolicyKind, PolicyOptions};
 
 use crate::perception::grid::{BevGrid, BinaryMask, FeatureMap};
 

@@ -1,7 +1,7 @@
 //! Policies without a vehicle-selection handshake: none, early, late, full, where2comm, and
 //! pr-selected (vehicles chosen outside perception).
 
-use super::cells::top_cells;
+use super::cells::{top_cells, top_objects};
 use super::{AgentId, Candidate, EgoView, Handshake, NeighbourView, Payload, SelectionPolicy};
 use serde::{Deserialize, Serialize};
 
@@ -39,7 +39,8 @@ impl SelectionPolicy for NoCooperation {
 /// Early fusion: raw points from every neighbour.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct EarlyParams {
-    /// Fraction of the points sent, in (0, 1]: every round(1 / budget)-th point. Default 1.
+    /// Fraction of the points sent: every round(1 / budget)-th point; 0 sends nothing.
+    /// Default 1.
     pub budget: f64,
 }
 
@@ -66,7 +67,10 @@ impl SelectionPolicy for Early {
     }
     fn payload(&self, _: &NeighbourView) -> Payload {
         let b = self.params.budget;
-        let keep_every = if b > 0.0 && b.is_finite() { (1.0 / b).round().max(1.0) } else { 1.0 };
+        if b.is_nan() || b <= 0.0 {
+            return Payload::Nothing;
+        }
+        let keep_every = if b.is_finite() { (1.0 / b).round().max(1.0) } else { 1.0 };
         Payload::RawPoints { keep_every: keep_every.min(1e9) as usize }
     }
 }
@@ -105,9 +109,14 @@ impl SelectionPolicy for Late {
 }
 
 /// Full feature maps (V2VNet / CoBEVT-like fully connected graph).
+///
+/// In the simulator `full` broadcasts: every neighbour in range sends its whole map and the ego
+/// fuses all, so [`Full::select`] is not called there and the policy has no budget (the
+/// scenario check refuses one). `select` serves callers that ask neighbours one by one.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FullParams {
-    /// Most neighbours asked, first in the caller's candidate order. Default infinite (all).
+    /// Most neighbours [`Full::select`] asks, first in the caller's candidate order. Default
+    /// infinite (all).
     pub budget: f64,
 }
 
@@ -149,11 +158,13 @@ pub struct Where2commParams {
     pub budget: f64,
     /// At most this many cells (the best). Default unlimited.
     pub max_cells: usize,
+    /// Grow the chosen cells to whole objects ([`top_objects`]). Default true.
+    pub whole_objects: bool,
 }
 
 impl Default for Where2commParams {
     fn default() -> Self {
-        Self { budget: 0.2, max_cells: usize::MAX }
+        Self { budget: 0.2, max_cells: usize::MAX, whole_objects: true }
     }
 }
 
@@ -175,7 +186,7 @@ impl SelectionPolicy for Where2comm {
     fn payload(&self, nb: &NeighbourView) -> Payload {
         let p = self.params;
         Payload::SparseFeatures {
-            cells: top_cells(nb.confidence, nb.features, p.budget, p.max_cells),
+            cells: f2_cells(nb, nb.confidence, p.budget, p.max_cells, p.whole_objects),
         }
     }
 }
@@ -187,13 +198,15 @@ pub struct PrSelectedParams {
     /// Threshold of f2 on C_n . N_e. Default 0.2.
     pub budget: f64,
     pub max_cells: usize,
+    /// Grow the chosen cells to whole objects ([`top_objects`]). Default true.
+    pub whole_objects: bool,
     /// The vehicles to ask.
     pub selected: Vec<AgentId>,
 }
 
 impl Default for PrSelectedParams {
     fn default() -> Self {
-        Self { budget: 0.2, max_cells: usize::MAX, selected: Vec::new() }
+        Self { budget: 0.2, max_cells: usize::MAX, whole_objects: true, selected: Vec::new() }
     }
 }
 
@@ -218,11 +231,28 @@ impl SelectionPolicy for PrSelected {
     fn payload(&self, nb: &NeighbourView) -> Payload {
         let p = &self.params;
         Payload::SparseFeatures {
-            cells: top_cells(&needed(nb), nb.features, p.budget, p.max_cells),
+            cells: f2_cells(nb, &needed(nb), p.budget, p.max_cells, p.whole_objects),
         }
     }
 }
 
-pub(super) fn ce_cells(nb: &NeighbourView, threshold: f64, max_cells: usize) -> Vec<u32> {
-    top_cells(&needed(nb), nb.features, threshold, max_cells)
+/// f2 on `score`: the cells above `threshold` ([`top_cells`]), grown to whole objects of the
+/// neighbour's confidence map when `whole_objects` ([`top_objects`]).
+pub(super) fn f2_cells(
+    nb: &NeighbourView,
+    score: &[f32],
+    threshold: f64,
+    max_cells: usize,
+    whole_objects: bool,
+) -> Vec<u32> {
+    if whole_objects {
+        top_objects(score, nb.confidence, nb.features, threshold, max_cells)
+    } else {
+        top_cells(score, nb.features, threshold, max_cells)
+    }
+}
+
+/// ce's f2: M = f2(C_n . N_e).
+pub(super) fn ce_cells(nb: &NeighbourView, p: &super::CeParams) -> Vec<u32> {
+    f2_cells(nb, &needed(nb), p.budget, p.max_cells, p.whole_objects)
 }

@@ -28,6 +28,21 @@ pub enum PolicyKind {
     PrSelected,
 }
 
+/// Knobs beside the budget, for the policies that have them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PolicyOptions {
+    /// `ce`: f1's budget, the most neighbours selected (`None`: no limit).
+    pub max_neighbours: Option<usize>,
+    /// `where2comm`, `ce`, `pr-selected`: f2 grows its cells to whole objects.
+    pub whole_objects: bool,
+}
+
+impl Default for PolicyOptions {
+    fn default() -> Self {
+        Self { max_neighbours: None, whole_objects: true }
+    }
+}
+
 impl PolicyKind {
     pub const ALL: [PolicyKind; 9] = [
         PolicyKind::None,
@@ -56,13 +71,13 @@ impl PolicyKind {
         }
     }
 
-    /// The policy's default budget knob; `None` for `none`, which has no knob.
+    /// The policy's default budget knob; `None` for `none` and `full`, which have no knob (a
+    /// broadcast `full` sends every map; see [`FullParams`]).
     pub fn default_budget(self) -> Option<f64> {
         Some(match self {
-            PolicyKind::None => return None,
+            PolicyKind::None | PolicyKind::Full => return None,
             PolicyKind::Early => EarlyParams::default().budget,
             PolicyKind::Late => LateParams::default().budget,
-            PolicyKind::Full => FullParams::default().budget,
             PolicyKind::When2com => When2comParams::default().budget,
             PolicyKind::Who2com => Who2comParams::default().budget,
             PolicyKind::Where2comm => Where2commParams::default().budget,
@@ -74,6 +89,18 @@ impl PolicyKind {
     /// The policy with `budget` (its default when `None`) and, for `pr-selected`, the vehicles
     /// to ask.
     pub fn build(self, budget: Option<f64>, pr_selected: Vec<AgentId>) -> Box<dyn SelectionPolicy> {
+        self.build_with(budget, pr_selected, PolicyOptions::default())
+    }
+
+    /// As [`Self::build`], with the knobs of [`PolicyOptions`] (ignored by the policies that do
+    /// not have them; the scenario check refuses those).
+    pub fn build_with(
+        self,
+        budget: Option<f64>,
+        pr_selected: Vec<AgentId>,
+        options: PolicyOptions,
+    ) -> Box<dyn SelectionPolicy> {
+        let PolicyOptions { max_neighbours, whole_objects } = options;
         macro_rules! with_budget {
             ($ty:ident, $params:ident) => {{
                 let mut params = $params::default();
@@ -90,11 +117,23 @@ impl PolicyKind {
             PolicyKind::Full => with_budget!(Full, FullParams),
             PolicyKind::When2com => with_budget!(When2com, When2comParams),
             PolicyKind::Who2com => with_budget!(Who2com, Who2comParams),
-            PolicyKind::Where2comm => with_budget!(Where2comm, Where2commParams),
-            PolicyKind::Ce => with_budget!(Ce, CeParams),
+            PolicyKind::Where2comm => {
+                let mut params = Where2commParams { whole_objects, ..Default::default() };
+                params.budget = budget.unwrap_or(params.budget);
+                Box::new(Where2comm { params })
+            }
+            PolicyKind::Ce => {
+                let mut params = CeParams { whole_objects, ..Default::default() };
+                params.budget = budget.unwrap_or(params.budget);
+                params.max_neighbours = max_neighbours.unwrap_or(params.max_neighbours);
+                Box::new(Ce { params })
+            }
             PolicyKind::PrSelected => {
-                let mut params =
-                    PrSelectedParams { selected: pr_selected, ..PrSelectedParams::default() };
+                let mut params = PrSelectedParams {
+                    selected: pr_selected,
+                    whole_objects,
+                    ..PrSelectedParams::default()
+                };
                 if let Some(b) = budget {
                     params.budget = b;
                 }

@@ -1,38 +1,47 @@
 //! Communication volume (CommVol) as the cooperative-perception papers plot it: log2 of message
-//! bytes per frame, with the two readings of "links" reported separately and named.
+//! bytes per frame, with the two readings of "links" reported separately and named, and each
+//! twice: the bytes handed to the radio (offered) and the bytes the receivers got (delivered).
 //!
 //! ```text
-//!  CommFrame { transfers: [LinkTransfer { from, to, bytes, cells_sent }] }  (one per frame)
+//!  CommFrame { transfers: [LinkTransfer { from, to, bytes, cells_sent }] }  (one per frame,
+//!     |                                                one list offered, one delivered)
 //!     |  ego links: transfers with `to == ego`;  all links: every transfer
 //!     v
 //!  CommVolume: mean bytes per frame (ego / all links / OPV2V-equivalent) and their log2
+//!     |  several egos: the mean of their bytes, then log2 (mean_over_egos)
 //! ```
 //!
-//! - `comm_ego_bytes_per_frame`: bytes sent to the ego per frame (mean over the frames given).
-//! - `comm_all_links_bytes_per_frame`: bytes sent on every directed link per frame.
-//! - `comm_opv2v_equiv_*`: cells sent x 256 channels x 4 bytes (float32), the volume the same
-//!   selection would have as OPV2V feature maps; labelled as an equivalent, not as bytes sent.
+//! - `comm_ego_bytes_per_frame`: bytes offered to the ego per frame (mean over the frames given).
+//! - `comm_all_links_bytes_per_frame`: bytes offered on every directed link per frame.
+//! - `comm_opv2v_equiv_*`: OPV2V shared-map cells covered by the cells sent x 256 channels x
+//!   4 bytes (float32), the volume the same selection would have as OPV2V feature maps; labelled
+//!   as an equivalent, not as bytes sent.
 //! - `commvol_*_log2`: log2 of the matching mean; `None` when the mean is 0 bytes (log2 0 is
 //!   undefined; CSV writers leave the cell empty and plots skip it, rather than inventing a
 //!   value such as 0 that would read as 1 byte).
+//! - The same names with `delivered` ([`Reading::Delivered`], e.g. `commvol_ego_delivered_log2`)
+//!   count what arrived. On a lossless radio the two readings are equal; on a real radio the
+//!   trade-off plots use the delivered one.
 //!
 //! A broadcast heard by several vehicles is given as one transfer per receiving link (this is
-//! the `links` factor of the papers' plotting scripts). Frames without any transfer must still
-//! be listed: they count as 0 bytes in the means.
+//! the `links` factor of the papers' plotting scripts); the caller lists the receivers in range
+//! for the offered reading and the actual receivers for the delivered one. Frames without any
+//! transfer must still be listed: they count as 0 bytes in the means.
 //!
 //! One full OPV2V feature map (48 x 176 cells x 256 channels x 4 bytes = 8 650 752 bytes) on one
 //! link is 23.04 in log2.
 //!
 //! Differences from the reference: Where2comm and CoBEVT compute a communication rate (share of
 //! cells) in code and convert it to log2 bytes in plotting scripts; here bytes are the real
-//! encoded message sizes and the OPV2V-equivalent is derived from the number of cells sent.
+//! encoded message sizes and the OPV2V-equivalent is derived from the cells sent.
 
 #[cfg(test)]
 mod tests;
 
 use serde::{Deserialize, Serialize};
 
-/// Cells of the shared OPV2V feature map (48 x 176, half resolution of the 0.4 m pillar grid).
+/// Cells of the shared OPV2V feature map: 48 x 176 cells of 1.6 m over the OPV2V detection area
+/// (a quarter of the 192 x 704 pillar grid's resolution per axis).
 pub const OPV2V_FEATURE_CELLS: u64 = 48 * 176;
 /// Channels of the shared OPV2V feature map.
 pub const OPV2V_FEATURE_CHANNELS: u64 = 256;
@@ -48,7 +57,8 @@ pub struct LinkTransfer {
     pub to: u32,
     /// Encoded message bytes (headers included).
     pub bytes: u64,
-    /// Feature-map cells the messages carried (0 for messages without feature cells).
+    /// OPV2V shared-map cells (1.6 m, 48 x 176) that the carried feature cells cover, each
+    /// counted once (0 for messages without feature cells).
     pub cells_sent: u64,
 }
 
@@ -84,26 +94,89 @@ pub struct CommVolume {
     pub commvol_opv2v_equiv_all_links_log2: Option<f64>,
 }
 
+/// Which bytes a [`CommVolume`] counts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reading {
+    /// Handed to the radio (a broadcast: once per CAV in range).
+    Offered,
+    /// Received (a broadcast: once per CAV that decoded it).
+    Delivered,
+}
+
+const OFFERED_NAMES: [&str; 8] = [
+    "comm_ego_bytes_per_frame",
+    "comm_all_links_bytes_per_frame",
+    "comm_opv2v_equiv_ego_bytes_per_frame",
+    "comm_opv2v_equiv_all_links_bytes_per_frame",
+    "commvol_ego_log2",
+    "commvol_all_links_log2",
+    "commvol_opv2v_equiv_log2",
+    "commvol_opv2v_equiv_all_links_log2",
+];
+
+const DELIVERED_NAMES: [&str; 8] = [
+    "comm_ego_delivered_bytes_per_frame",
+    "comm_all_links_delivered_bytes_per_frame",
+    "comm_opv2v_equiv_ego_delivered_bytes_per_frame",
+    "comm_opv2v_equiv_all_links_delivered_bytes_per_frame",
+    "commvol_ego_delivered_log2",
+    "commvol_all_links_delivered_log2",
+    "commvol_opv2v_equiv_delivered_log2",
+    "commvol_opv2v_equiv_all_links_delivered_log2",
+];
+
 impl CommVolume {
-    /// Tidy-table columns named as the fields; log2 columns are `None` for 0 bytes.
-    pub fn named_values(&self) -> Vec<(&'static str, Option<f64>)> {
-        vec![
-            ("comm_ego_bytes_per_frame", Some(self.comm_ego_bytes_per_frame)),
-            ("comm_all_links_bytes_per_frame", Some(self.comm_all_links_bytes_per_frame)),
-            (
-                "comm_opv2v_equiv_ego_bytes_per_frame",
-                Some(self.comm_opv2v_equiv_ego_bytes_per_frame),
-            ),
-            (
-                "comm_opv2v_equiv_all_links_bytes_per_frame",
-                Some(self.comm_opv2v_equiv_all_links_bytes_per_frame),
-            ),
-            ("commvol_ego_log2", self.commvol_ego_log2),
-            ("commvol_all_links_log2", self.commvol_all_links_log2),
-            ("commvol_opv2v_equiv_log2", self.commvol_opv2v_equiv_log2),
-            ("commvol_opv2v_equiv_all_links_log2", self.commvol_opv2v_equiv_all_links_log2),
-        ]
+    /// Tidy-table columns (offered: the field names; delivered: with `delivered` in the name);
+    /// log2 columns are `None` for 0 bytes.
+    pub fn named_values(&self, reading: Reading) -> Vec<(&'static str, Option<f64>)> {
+        let names = match reading {
+            Reading::Offered => OFFERED_NAMES,
+            Reading::Delivered => DELIVERED_NAMES,
+        };
+        let values = [
+            Some(self.comm_ego_bytes_per_frame),
+            Some(self.comm_all_links_bytes_per_frame),
+            Some(self.comm_opv2v_equiv_ego_bytes_per_frame),
+            Some(self.comm_opv2v_equiv_all_links_bytes_per_frame),
+            self.commvol_ego_log2,
+            self.commvol_all_links_log2,
+            self.commvol_opv2v_equiv_log2,
+            self.commvol_opv2v_equiv_all_links_log2,
+        ];
+        names.into_iter().zip(values).collect()
     }
+
+    fn from_means(num_frames: usize, ego: f64, all: f64, eq_ego: f64, eq_all: f64) -> Self {
+        Self {
+            num_frames,
+            comm_ego_bytes_per_frame: ego,
+            comm_all_links_bytes_per_frame: all,
+            comm_opv2v_equiv_ego_bytes_per_frame: eq_ego,
+            comm_opv2v_equiv_all_links_bytes_per_frame: eq_all,
+            commvol_ego_log2: log2_bytes(ego),
+            commvol_all_links_log2: log2_bytes(all),
+            commvol_opv2v_equiv_log2: log2_bytes(eq_ego),
+            commvol_opv2v_equiv_all_links_log2: log2_bytes(eq_all),
+        }
+    }
+}
+
+/// The volume of several egos: the mean of their bytes per frame, then log2 of that mean (never
+/// the mean of their log2s). An ego that received nothing contributes 0 bytes to the mean; the
+/// log2 is `None` only when every ego got 0 bytes. No egos: all zero.
+pub fn mean_over_egos(volumes: &[CommVolume]) -> CommVolume {
+    if volumes.is_empty() {
+        return CommVolume::default();
+    }
+    let n = volumes.len() as f64;
+    let mean = |f: fn(&CommVolume) -> f64| volumes.iter().map(f).sum::<f64>() / n;
+    CommVolume::from_means(
+        volumes.iter().map(|v| v.num_frames).max().unwrap_or(0),
+        mean(|v| v.comm_ego_bytes_per_frame),
+        mean(|v| v.comm_all_links_bytes_per_frame),
+        mean(|v| v.comm_opv2v_equiv_ego_bytes_per_frame),
+        mean(|v| v.comm_opv2v_equiv_all_links_bytes_per_frame),
+    )
 }
 
 /// log2 of a byte count; `None` for 0 (or a negative / non-finite input).
@@ -139,19 +212,11 @@ pub fn comm_volume(frames: &[CommFrame], ego: u32) -> CommVolume {
     let n = frames.len() as f64;
     let per: Vec<FrameBytes> = frames.iter().map(|f| frame_bytes(f, ego)).collect();
     let mean = |f: fn(&FrameBytes) -> u64| per.iter().map(|p| f(p) as f64).sum::<f64>() / n;
-    let ego_b = mean(|p| p.ego_bytes);
-    let all_b = mean(|p| p.all_links_bytes);
-    let eq_ego = mean(|p| p.opv2v_equiv_ego_bytes);
-    let eq_all = mean(|p| p.opv2v_equiv_all_links_bytes);
-    CommVolume {
-        num_frames: frames.len(),
-        comm_ego_bytes_per_frame: ego_b,
-        comm_all_links_bytes_per_frame: all_b,
-        comm_opv2v_equiv_ego_bytes_per_frame: eq_ego,
-        comm_opv2v_equiv_all_links_bytes_per_frame: eq_all,
-        commvol_ego_log2: log2_bytes(ego_b),
-        commvol_all_links_log2: log2_bytes(all_b),
-        commvol_opv2v_equiv_log2: log2_bytes(eq_ego),
-        commvol_opv2v_equiv_all_links_log2: log2_bytes(eq_all),
-    }
+    CommVolume::from_means(
+        frames.len(),
+        mean(|p| p.ego_bytes),
+        mean(|p| p.all_links_bytes),
+        mean(|p| p.opv2v_equiv_ego_bytes),
+        mean(|p| p.opv2v_equiv_all_links_bytes),
+    )
 }

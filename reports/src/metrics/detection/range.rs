@@ -46,6 +46,9 @@ impl DetectionReport {
 
     /// Tidy-table columns: `ap_50` for AP@0.5 overall, `ap_50_r30_50m` for the 30-50 m bucket
     /// (threshold in hundredths, bucket bounds in whole metres); `None` where AP is undefined.
+    /// Then what AP hides, overall at each threshold: `precision_50` (TP / every detection
+    /// kept by the pre-filter) and `recall_50` (TP / ground truth), the end point of the
+    /// precision-recall curve; `None` without detections or without ground truth.
     pub fn named_values(&self) -> Vec<(String, Option<f64>)> {
         let name = |t: f64| format!("ap_{:02}", (t * 100.0).round() as i64);
         let mut out: Vec<(String, Option<f64>)> =
@@ -54,6 +57,12 @@ impl DetectionReport {
             for r in &b.results {
                 out.push((format!("{}_r{}_{}m", name(r.iou_threshold), b.min_m, b.max_m), r.ap));
             }
+        }
+        let ratio = |n: usize, d: usize| (d > 0).then(|| n as f64 / d as f64);
+        for r in &self.overall {
+            let t = (r.iou_threshold * 100.0).round() as i64;
+            out.push((format!("precision_{t:02}"), ratio(r.num_tp, r.num_tp + r.num_fp)));
+            out.push((format!("recall_{t:02}"), ratio(r.num_tp, r.num_gt)));
         }
         out
     }

@@ -149,10 +149,13 @@ fn range_buckets_filter_both_sides() {
     assert_close(report.by_range[1].results[1].ap, 0.0, "30-50 m");
     assert_eq!(report.by_range[2].results[1].ap, None, "50-100 m has no GT");
     let named = report.named_values();
-    assert_eq!(named.len(), 12);
+    assert_eq!(named.len(), 18);
     assert_eq!(named[1], ("ap_50".to_string(), Some(0.5)));
     assert_eq!(named[4], ("ap_50_r0_30m".to_string(), Some(1.0)));
     assert_eq!(named[11], ("ap_70_r50_100m".to_string(), None));
+    // One true positive among one detection, of two ground-truth boxes.
+    assert_eq!(named[14], ("precision_50".to_string(), Some(1.0)));
+    assert_eq!(named[15], ("recall_50".to_string(), Some(0.5)));
 }
 
 #[test]
