@@ -211,44 +211,51 @@ mod tests {
         m
     }
 
-    #[test]
-    fn ce_f1_picks_only_neighbours_that_add_objects() {
+    /// `ce`'s selection for an ego whose dynamic mask is cells 0..40, among neighbours that reply
+    /// with the masks given (`None`: no reply).
+    fn ce_select(params: CeParams, replies: Vec<(AgentId, Option<BinaryMask>)>) -> Vec<AgentId> {
         let grid = BevGrid::square_51_2m();
         let ego_d = mask(&grid, 0..40);
         let (conf, req) = (vec![0.0; grid.num_cells()], vec![1.0; grid.num_cells()]);
         let ego = EgoView { grid: &grid, confidence: &conf, dynamic: &ego_d, request: &req };
-        let cand = |id, m: BinaryMask| Candidate { id, reply: Some(Reply::DynamicMask(m)) };
-        let candidates = [
-            cand(1, mask(&grid, 0..40)),                   // same objects: IoU 1
-            cand(2, mask(&grid, (0..40).chain(500..540))), // adds 40 cells: IoU 0.5
-            cand(3, mask(&grid, 0..10)),                   // sees less: 1 - IoU = 0.75, nothing new
-            cand(4, mask(&grid, 0..0)),                    // sees nothing
-            Candidate { id: 5, reply: None },              // no reply
-        ];
-        assert_eq!(Ce::default().select(&ego, &candidates), vec![2]);
-        let strict = Ce { params: CeParams { min_complementarity: 0.6, ..Default::default() } };
-        assert!(strict.select(&ego, &candidates).is_empty());
+        let candidates: Vec<Candidate> = (replies.into_iter())
+            .map(|(id, m)| Candidate { id, reply: m.map(Reply::DynamicMask) })
+            .collect();
+        Ce { params }.select(&ego, &candidates)
+    }
+
+    #[test]
+    fn ce_f1_picks_only_neighbours_that_add_objects() {
+        let g = BevGrid::square_51_2m();
+        let replies = || {
+            vec![
+                (1, Some(mask(&g, 0..40))),                   // same objects: IoU 1
+                (2, Some(mask(&g, (0..40).chain(500..540)))), // adds 40 cells: IoU 0.5
+                (3, Some(mask(&g, 0..10))), // sees less: 1 - IoU 0.75, nothing new
+                (4, Some(mask(&g, 0..0))),  // sees nothing
+                (5, None),                  // no reply
+            ]
+        };
+        assert_eq!(ce_select(CeParams::default(), replies()), vec![2]);
+        let strict = CeParams { min_complementarity: 0.6, ..Default::default() };
+        assert!(ce_select(strict, replies()).is_empty());
     }
 
     #[test]
     fn ce_f1_budget_keeps_the_neighbours_that_add_most() {
-        let grid = BevGrid::square_51_2m();
-        let ego_d = mask(&grid, 0..40);
-        let (conf, req) = (vec![0.0; grid.num_cells()], vec![1.0; grid.num_cells()]);
-        let ego = EgoView { grid: &grid, confidence: &conf, dynamic: &ego_d, request: &req };
-        let cand = |id, m: BinaryMask| Candidate { id, reply: Some(Reply::DynamicMask(m)) };
+        let g = BevGrid::square_51_2m();
         // Adds 30 cells at IoU 0 / adds 80 at IoU 40/120 / adds 50 at IoU 0.
-        let candidates = [
-            cand(1, mask(&grid, 1000..1030)),
-            cand(2, mask(&grid, (0..40).chain(2000..2080))),
-            cand(3, mask(&grid, 3000..3050)),
-        ];
-        let all = Ce::default().select(&ego, &candidates);
-        assert_eq!(all, vec![1, 2, 3]);
-        let one = Ce { params: CeParams { max_neighbours: 1, ..Default::default() } };
-        assert_eq!(one.select(&ego, &candidates), vec![2]);
-        let two = Ce { params: CeParams { max_neighbours: 2, ..Default::default() } };
-        assert_eq!(two.select(&ego, &candidates), vec![2, 3]);
+        let replies = || {
+            vec![
+                (1, Some(mask(&g, 1000..1030))),
+                (2, Some(mask(&g, (0..40).chain(2000..2080)))),
+                (3, Some(mask(&g, 3000..3050))),
+            ]
+        };
+        assert_eq!(ce_select(CeParams::default(), replies()), vec![1, 2, 3]);
+        let k = |max_neighbours| CeParams { max_neighbours, ..Default::default() };
+        assert_eq!(ce_select(k(1), replies()), vec![2]);
+        assert_eq!(ce_select(k(2), replies()), vec![2, 3]);
     }
 
     #[test]
