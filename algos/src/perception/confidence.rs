@@ -63,9 +63,7 @@ pub fn profile_weight(profile: ConfidenceProfile, b: &OrientedBox, p: [f64; 2]) 
     match profile {
         ConfidenceProfile::Flat => 1.0,
         ConfidenceProfile::Gaussian => {
-            let (s, c) = b.yaw_rad.sin_cos();
-            let (dx, dy) = (p[0] - b.x_m, p[1] - b.y_m);
-            let (u, v) = (c * dx + s * dy, -s * dx + c * dy);
+            let [u, v] = b.pose().inverse_transform_point(p);
             let su = (0.5 * b.length_m).max(1e-3);
             let sv = (0.5 * b.width_m).max(1e-3);
             (-0.5 * ((u / su).powi(2) + (v / sv).powi(2))).exp()
