@@ -34,5 +34,6 @@ pub mod scenario;
 pub mod sensors;
 pub mod sweep;
 pub mod tables;
+pub mod train;
 pub mod vehicle;
 pub mod world;

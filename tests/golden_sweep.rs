@@ -6,8 +6,9 @@
 //! `tests/golden/golden_sweep_drift_off.csv`, the table of the ideal sensor from before the
 //! drift sources existed. It is not re-blessed with the drift: it shows that drift off changes
 //! nothing. It is edited only for a change of another model, in the rows that model moves (the
-//! graded confidence map moved the `ce` rows; every other row is as the drift-free build wrote
-//! it).
+//! graded confidence map moved the `ce` rows; the learned cluster scores of `[detector]` moved
+//! the AP of every row, and the CommVol and delivery ratios of the `ce` rows, whose messages
+//! changed size; the `none` and `full` radio columns are as the drift-free build wrote them).
 //!
 //! Rebless after an intended change of the models:
 //! `SLAMMOT_BLESS=1 cargo test --test golden_sweep` (then review the diff of the golden file).

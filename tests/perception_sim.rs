@@ -171,3 +171,31 @@ fn on_the_ideal_radio_every_offered_byte_is_delivered() {
         }
     }
 }
+
+#[test]
+fn ce_with_an_f1_budget_fuses_fewer_neighbours_than_full_at_no_lower_ap() {
+    // `ce` at budget 0.5 keeping at most two neighbours (f1's budget) against `full`, ideal
+    // radio, learned cluster scores. Measured at 8 s, seed 1: fused 2.00 vs 3.00 neighbours a
+    // frame, AP@0.5 0.7790 vs 0.7624; at 20 s: seed 1 1.99 vs 3, 0.7821 vs 0.7724; seed 2 1.98
+    // vs 3, 0.8165 vs 0.8049.
+    let seed = 1;
+    let full = run_with(DURATION_F1_S, &policy_on("full", "ideal"), seed);
+    let mut ov = policy_on("ce", "ideal").to_vec();
+    ov.push(("perception.budget", Value::Float(0.5)));
+    ov.push(("perception.max_neighbours", Value::Integer(2)));
+    let ce = run_with(DURATION_F1_S, &ov, seed);
+    let fused = |m: &Metrics| must(m, "fused_neighbours_per_frame", seed);
+    let ap = |m: &Metrics| must(m, "ap_50", seed);
+    println!(
+        "{DURATION_F1_S} s: full fused {:.3} AP@0.5 {:.4}; ce-2 fused {:.3} AP@0.5 {:.4}",
+        fused(&full),
+        ap(&full),
+        fused(&ce),
+        ap(&ce)
+    );
+    assert!(fused(&ce) <= 2.0 && fused(&full) > 2.5, "fused {} vs {}", fused(&ce), fused(&full));
+    assert!(ap(&ce) >= ap(&full), "seed {seed}: AP@0.5 ce-2 {} below full {}", ap(&ce), ap(&full));
+}
+
+/// Simulated time of the f1-budget comparison [s].
+const DURATION_F1_S: f64 = 8.0;

@@ -40,6 +40,43 @@ pub enum Command {
     Odometry(OdometryArgs),
     /// Regenerate the paper's Tables 1-7 on the bundled scenes, beside its published numbers.
     Tables(TablesArgs),
+    /// Train the detector's cluster classifier on simulated scenes; write its weight file.
+    Train(TrainArgs),
+}
+
+/// `slammot train`.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "Runs every training scene x seed with each CAV detecting alone, labels every cluster of every frame against ground truth (BEV IoU >= 0.5), fits the perceptron and writes OUT; then prints the reliability table on the held-out scene and seed. The build compiles algos/weights/cluster_mlp.json in: rebuild after writing it there. About 3 minutes on two cores."
+)]
+pub struct TrainArgs {
+    /// Training scenes (files SCENARIO_DIR/<scene>.toml), comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "t_junction,curved_road,turning_junction")]
+    pub scenes: Vec<String>,
+    /// Training seeds (apart from the evaluation seeds 1 and 2 of the bundled sweeps).
+    #[arg(long, value_delimiter = ',', default_value = "101,102")]
+    pub seeds: Vec<u64>,
+    /// Held-out scenes for the reliability table.
+    #[arg(long, value_delimiter = ',', default_value = "intersection")]
+    pub validation_scenes: Vec<String>,
+    /// Held-out seeds.
+    #[arg(long, value_delimiter = ',', default_value = "1")]
+    pub validation_seeds: Vec<u64>,
+    /// Simulated duration of every run [s] (default: the scene's own).
+    #[arg(long)]
+    pub duration_s: Option<f64>,
+    /// Gradient steps (full batch).
+    #[arg(long, default_value_t = 800)]
+    pub iterations: usize,
+    /// Folder of the scenes.
+    #[arg(long, default_value = "scenarios")]
+    pub scenario_dir: PathBuf,
+    /// The weight file to write.
+    #[arg(long, default_value = "algos/weights/cluster_mlp.json")]
+    pub out: PathBuf,
+    /// Also write the reliability tables here (Markdown).
+    #[arg(long)]
+    pub report: Option<PathBuf>,
 }
 
 /// `slammot tables`.

@@ -9,6 +9,7 @@ mod run_cmd;
 mod sweep_cmd;
 mod sweep_progress;
 mod tables_cmd;
+mod train_cmd;
 
 pub use args::{Cli, Command};
 
@@ -42,6 +43,7 @@ pub fn main_with(cli: Cli) -> ExitCode {
         Command::Plot(a) => sweep_cmd::plot(a),
         Command::Odometry(a) => odometry_cmd::run(a),
         Command::Tables(a) => tables_cmd::run(a),
+        Command::Train(a) => train_cmd::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -22,6 +22,7 @@ pub fn run(a: RunArgs) -> Result<(), CliError> {
         }),
         keep_event_records: a.check_determinism,
         progress: (!a.quiet).then(|| super::progress::run_callback("ms simulated")),
+        frame_tap: None,
     };
     let first = run_scenario(&scn, &opts).map_err(|e| CliError::failed(e.to_string()))?;
     println!(

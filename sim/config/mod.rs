@@ -1,5 +1,5 @@
 //! The validated scenario sections that belong to the stages rather than to the world:
-//! `[channel]`, `[messages]`, `[perception]`, `[output]`, `[slam]`, `[cslam]` and
+//! `[channel]`, `[messages]`, `[detector]`, `[perception]`, `[output]`, `[slam]`, `[cslam]` and
 //! `[tracking]`, `[attacks]` and `[defences]`. The scenario loader validates them (so `slammot validate` reports their
 //! problems with file, line and key); the run, the stack and the CLI read them.
 //!
@@ -10,6 +10,7 @@
 
 pub mod channel;
 pub mod cslam;
+pub mod detector;
 pub mod messages;
 pub mod output;
 pub mod perception;
@@ -19,6 +20,7 @@ pub mod stages;
 pub mod trust;
 
 pub use cslam::CslamConfig;
+pub use detector::DetectorConfig;
 pub use messages::MessagesConfig;
 pub use output::{OutputConfig, PlotSpec};
 pub use perception::PerceptionConfig;

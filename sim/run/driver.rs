@@ -6,7 +6,7 @@ use super::evaluation::Evaluation;
 use super::events::Event;
 use super::outcomes::Outcomes;
 use super::radio::RadioGeometry;
-use super::sinks::{BevSnapshot, KittiScans, MessageEvent, RecordingSink, Sink};
+use super::sinks::{BevSnapshot, FrameTap, KittiScans, MessageEvent, RecordingSink, Sink, TapSink};
 use super::tallies::{OdometryLog, SensorLog, Tallies};
 use crate::config::SectionError;
 use crate::kernel::{
@@ -44,6 +44,8 @@ pub struct RunOptions {
     pub keep_event_records: bool,
     /// Told of the simulated time done (nothing is drawn by the library itself).
     pub progress: Option<ProgressFn>,
+    /// Told of every evaluated ego frame (the training-data collector of `slammot train`).
+    pub frame_tap: Option<FrameTap>,
 }
 
 impl std::fmt::Debug for RunOptions {
@@ -56,6 +58,7 @@ impl std::fmt::Debug for RunOptions {
             .field("export_opv2v", &self.export_opv2v)
             .field("keep_event_records", &self.keep_event_records)
             .field("progress", &self.progress.is_some())
+            .field("frame_tap", &self.frame_tap.is_some())
             .finish()
     }
 }
@@ -260,6 +263,9 @@ impl<'a> Sim<'a> {
             let parked = super::dispatch::parked_boxes(scn);
             let export = crate::opv2v::Opv2vExport::new(dir, &scn.scenario.name, frame_ns, parked)?;
             sinks.push(Box::new(export));
+        }
+        if let Some(tap) = &opts.frame_tap {
+            sinks.push(Box::new(TapSink(tap.clone())));
         }
         let first_ego = stacks.iter().position(|s| s.is_ego());
         if let (Some(dir), Some(ego)) =

@@ -95,6 +95,19 @@ pub trait Sink: Send {
     }
 }
 
+/// Told of every evaluated ego frame, as [`Sink::frame`] is.
+pub type FrameTap = std::sync::Arc<dyn Fn(&FrameEvent<'_>) + Send + Sync>;
+
+/// The sink of [`crate::run::RunOptions::frame_tap`].
+pub struct TapSink(pub FrameTap);
+
+impl Sink for TapSink {
+    fn frame(&mut self, e: &FrameEvent<'_>) -> Result<(), RunError> {
+        (self.0)(e);
+        Ok(())
+    }
+}
+
 /// The recording of `--record FILE` and the live view of `--live`: one recorder, whose
 /// Foxglove context feeds the MCAP file, the WebSocket server, or both.
 pub struct RecordingSink {

@@ -16,6 +16,7 @@ pub struct RawScenario {
     pub sensors: super::raw_sensors::RawSensors,
     pub channel: toml::Table,
     pub messages: toml::Table,
+    pub detector: toml::Table,
     pub perception: toml::Table,
     pub slam: toml::Table,
     pub cslam: toml::Table,

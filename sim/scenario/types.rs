@@ -25,6 +25,8 @@ pub struct Scenario {
     pub channel: slammot_channel::ChannelConfig,
     /// `[messages]`: beacons and raw sharing.
     pub messages: crate::config::MessagesConfig,
+    /// `[detector]`: how the single-vehicle detector scores its clusters.
+    pub detector: crate::config::DetectorConfig,
     /// `[perception]`: the cooperative-perception policy.
     pub perception: crate::config::PerceptionConfig,
     /// `[output]`: plots of sweeps.

@@ -42,6 +42,7 @@ pub fn scenario(c: &mut Checks, r: &RawScenario, file_name: &str) -> Scenario {
         sensors: sensors(c, &r.sensors),
         channel: section(c, crate::config::channel::channel(&r.channel)),
         messages: section(c, crate::config::MessagesConfig::from_table(&r.messages)),
+        detector: section(c, crate::config::DetectorConfig::from_table(&r.detector)),
         perception: section(c, crate::config::PerceptionConfig::from_table(&r.perception)),
         output: section(c, crate::config::OutputConfig::from_table(&r.output)),
         slam: section(c, crate::config::SlamConfig::from_table(&r.slam)),

@@ -31,6 +31,8 @@ pub fn detector(scn: &Scenario) -> ClassicalBevDetector {
     let mut params = DetectorParams::default();
     params.pillars.grid = BevGrid::square_51_2m();
     params.pillars.sensor_height_m = scn.sensors.lidar.mount_height_m;
+    params.confidence.objects.scorer = scn.detector.scorer;
+    params.decoder.objects.scorer = scn.detector.scorer;
     ClassicalBevDetector { params }
 }
 

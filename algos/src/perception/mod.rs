@@ -9,11 +9,13 @@
 //!        F, C, D, N --selection policy--> whom to ask, which cells (M = f2(C_n . N_e))
 //!        F_e + warp(F_n) --fusion (attention | max | mean)--> fused F
 //!        fused F --decode_boxes--> Detection (oriented box, score), NMS 0.15, <= 100
+//!   (clusters scored by the heuristic product or the trained cluster classifier, `classifier`)
 //! ```
 //!
 //! Every function takes explicit inputs (maps, poses, params) and knows nothing of the
 //! simulator: it runs on recorded sweeps as well.
 
+pub mod classifier;
 pub mod confidence;
 pub mod decoder;
 pub mod detection;
@@ -26,6 +28,7 @@ pub mod objects;
 pub mod selection;
 pub mod synthetic;
 
+pub use classifier::ClusterScorer;
 pub use confidence::{confidence_map, dynamic_mask, request_map, ConfidenceParams};
 pub use decoder::{decode_boxes, postprocess, DecoderParams, Detection};
 pub use detector::{BevDetector, ClassicalBevDetector, DetectorParams, FrontEnd};

@@ -8,11 +8,13 @@
 //! 3. fit: search-based L-shape fit (closeness criterion, 1 degree steps) of the cells' point
 //!    centroids, parts of one vehicle merged, then the car size prior when the object is only
 //!    partly seen, grown away from the viewer (mean ray direction of the returns);
-//! 4. score: vehicle-likeness = size term x height term x support term x height-band term.
+//! 4. score: vehicle-likeness = size term x height term x support term x height-band term, or,
+//!    with [`ClusterScorer::LearnedMlp`], the trained classifier's probability of the cluster.
 //!
 //! Every constant is a physical vehicle dimension or a sensor-geometry bound (see the field
-//! docs); none is fitted to data.
+//! docs); none is fitted to data (the learned scorer's weights are, on training seeds).
 
+use super::classifier::{cluster_features, embedded, ClusterScorer};
 use super::encoder::*;
 use super::grid::{BevGrid, FeatureMap};
 use crate::geometry::OrientedBox;
@@ -49,6 +51,10 @@ pub struct ObjectParams {
     /// Mean fraction of obstacle points in the vehicle band: 0 at `min_band`, 1 at `full_band`.
     pub min_band: f64,
     pub full_band: f64,
+    /// How a cluster's score is computed: the heuristic product above (step 4) or the trained
+    /// cluster classifier ([`super::classifier`]) on the same cluster.
+    #[serde(default)]
+    pub scorer: ClusterScorer,
 }
 
 impl Default for ObjectParams {
@@ -70,6 +76,7 @@ impl Default for ObjectParams {
             full_points: 15.0,
             min_band: 0.4,
             full_band: 0.8,
+            scorer: ClusterScorer::Heuristic,
         }
     }
 }
@@ -324,9 +331,19 @@ pub fn find_objects(map: &FeatureMap, params: &ObjectParams) -> Vec<ObjectCluste
         .filter(|g| !g.is_empty())
         .map(|mut g| {
             g.sort_unstable();
-            fit_cluster(map, g, params)
+            let cluster = fit_cluster(map, g, params);
+            rescored(map, cluster, params)
         })
         .collect()
+}
+
+/// The cluster with the score of `params.scorer` (the heuristic one is `fit_cluster`'s).
+fn rescored(map: &FeatureMap, mut cluster: ObjectCluster, params: &ObjectParams) -> ObjectCluster {
+    if params.scorer == ClusterScorer::LearnedMlp {
+        let x = cluster_features(map, &cluster, params);
+        cluster.score = embedded().map_or(0.0, |m| m.predict(&x));
+    }
+    cluster
 }
 
 /// Flat indices of the cells whose centres lie inside `b`.

@@ -1,0 +1,28 @@
+//! `[detector]`: how every CAV's single-vehicle detector scores its clusters. A local stage:
+//! its products are shared across a sweep's policy, budget and radio points, and the section is
+//! part of the local key.
+
+use super::section::{from_section, SectionError};
+use serde::{Deserialize, Serialize};
+use slammot_algos::perception::ClusterScorer;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DetectorConfig {
+    /// `learned-mlp` (the default): the trained cluster classifier compiled in from
+    /// `algos/weights/cluster_mlp.json`, whose scores are calibrated probabilities;
+    /// `heuristic`: the hand-written vehicle-likeness product of the classical detector.
+    pub scorer: ClusterScorer,
+}
+
+impl Default for DetectorConfig {
+    fn default() -> Self {
+        Self { scorer: ClusterScorer::LearnedMlp }
+    }
+}
+
+impl DetectorConfig {
+    pub fn from_table(t: &toml::Table) -> Result<Self, SectionError> {
+        from_section(t, "detector")
+    }
+}
