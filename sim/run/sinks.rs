@@ -9,7 +9,9 @@
 //!      --frame(ego frame, evaluated)-->   +--> KittiScans (kitti/<cav>/<n>.bin, times, GT)
 //!      --message(delivered / dropped)->   +--> BevSnapshot (plots/bev_snapshot)
 //!      --finish()------------------->   +--> Opv2vExport (DIR/<scene>/<id>/%06d.pcd, .yaml;
-//!                                                          crate::opv2v)
+//!                                       |                  crate::opv2v)
+//!                                       +--> TapSink (RunOptions::frame_tap: the frames of
+//!                                                     `slammot train`)
 //! ```
 
 use super::error::{rec_err, RunError};
