@@ -3,7 +3,9 @@
 //! bundled intersection at seed 3; training used the other bundled scenes at seeds 101-102).
 
 use slammot::train::{collect, TrainOptions};
-use slammot_algos::perception::classifier::{calibration, embedded, TrainParams, NUM_FEATURES};
+use slammot_algos::perception::classifier::{
+    calibration, embedded, TrainParams, HEURISTIC_SCORE_FEATURE,
+};
 use std::path::PathBuf;
 
 fn options(duration_s: f64) -> TrainOptions {
@@ -35,7 +37,7 @@ fn embedded_scores_are_calibrated_on_a_held_out_scene_and_beat_the_heuristic() {
     let learned: Vec<(f64, bool)> =
         s.iter().map(|x| (model.predict(&x.features), x.positive)).collect();
     let heuristic: Vec<(f64, bool)> =
-        s.iter().map(|x| (x.features[NUM_FEATURES - 1], x.positive)).collect();
+        s.iter().map(|x| (x.features[HEURISTIC_SCORE_FEATURE], x.positive)).collect();
     let (l, h) = (calibration(&learned), calibration(&heuristic));
     assert!(l.samples > 1000, "{} clusters", l.samples);
     assert!(l.expected_calibration_error < 0.05, "learned ECE {}", l.expected_calibration_error);

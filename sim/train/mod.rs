@@ -19,7 +19,8 @@ use crate::run::{run, RunOptions};
 use crate::scenario::{parse_scenario, Scenario};
 use rayon::prelude::*;
 use slammot_algos::perception::classifier::{
-    calibration, train, Calibration, Mlp, Sample, TrainParams, TrainingRecord, NUM_FEATURES,
+    calibration, train, Calibration, Mlp, Sample, TrainParams, TrainingRecord,
+    HEURISTIC_SCORE_FEATURE,
 };
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
@@ -59,9 +60,6 @@ pub enum TrainError {
     #[error("no training samples (scenes {0:?})")]
     Empty(Vec<String>),
 }
-
-/// Index of the heuristic score among the features.
-const HEURISTIC_FEATURE: usize = NUM_FEATURES - 1;
 
 /// The scene `name` set up for collecting samples: every CAV alone and an ego, ideal radio, no
 /// beacons, no cooperative SLAM, tracking, attacks, outputs or sweep.
@@ -110,7 +108,7 @@ pub fn collect(opts: &TrainOptions, scene: &str, seed: u64) -> Result<Vec<Sample
         seed,
         err: e.to_string(),
     })?;
-    let v = out.lock().map(|v| v.clone()).unwrap_or_default();
+    let v = out.lock().map(|mut v| std::mem::take(&mut *v)).unwrap_or_default();
     Ok(v)
 }
 
@@ -151,7 +149,7 @@ pub fn train_classifier(opts: &TrainOptions) -> Result<TrainReport, TrainError> 
     Ok(TrainReport {
         train: scored(&samples, &|x| model.predict(&x.features)),
         validation: scored(&held_out, &|x| model.predict(&x.features)),
-        validation_heuristic: scored(&held_out, &|x| x.features[HEURISTIC_FEATURE]),
+        validation_heuristic: scored(&held_out, &|x| x.features[HEURISTIC_SCORE_FEATURE]),
         model,
     })
 }

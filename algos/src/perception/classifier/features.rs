@@ -29,6 +29,9 @@ pub const FEATURE_NAMES: [&str; NUM_FEATURES] = [
     "heuristic_score",
 ];
 
+/// Index of the heuristic score among the features (the last one).
+pub const HEURISTIC_SCORE_FEATURE: usize = NUM_FEATURES - 1;
+
 /// Cells around a cluster searched for tall structure (Chebyshev radius, cells): 1.2 m at
 /// 0.4 m cells, the clearance a parked or moving car keeps from a wall or a tree.
 const TALL_RADIUS_CELLS: usize = 3;

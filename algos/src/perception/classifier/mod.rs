@@ -20,7 +20,7 @@ pub mod mlp;
 pub mod train;
 
 pub use calibration::{calibration, Calibration, ReliabilityBin};
-pub use features::{cluster_features, FEATURE_NAMES, NUM_FEATURES};
+pub use features::{cluster_features, FEATURE_NAMES, HEURISTIC_SCORE_FEATURE, NUM_FEATURES};
 pub use mlp::{Mlp, MlpError, TrainingRecord};
 pub use train::{train, Sample, TrainParams};
 
