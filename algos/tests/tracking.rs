@@ -12,6 +12,7 @@ use slammot_algos::tracking::{
     JointGraphParams, JointGraphTracker, KalmanParams, ObjectDetection, Track, Tracker,
     TrackerConfig, TrackerFrame, TrackerOutput,
 };
+use std::f64::consts::PI;
 
 const FRAME_NS: u64 = 100_000_000;
 const DT_S: f64 = 0.1;
@@ -319,6 +320,53 @@ fn joint_graph_ego_pose_beats_the_odometry_with_indirect_poses() {
             "seed {seed}: joint {joint_err} m, odometry {odom_err} m"
         );
         assert!(joint_err < 0.5, "seed {seed}: joint {joint_err} m");
+    }
+}
+
+/// The window's anchor trades two things. Exact odometry among parked and moving objects whose
+/// boxes are all seen 0.3 m nearer the sensor than they are (a partly seen car grown by too short
+/// a size prior), noisy (0.2 m, 0.05 rad), over 120 frames (60 keyframes, 50 slides of the
+/// 10-keyframe window): a tight anchor (1 cm, 1 mrad) keeps the ego nearer the truth than the
+/// default (5 cm, 5 mrad), whose every slide keeps what the objects pulled the window by, for 3
+/// seeds. The default stays loose so that inter-vehicle factors can pull a drifting odometry
+/// back (`joint_graph_ego_pose_beats_the_odometry_with_indirect_poses`, which the tight anchor
+/// fails); the fix of both is a marginal prior in place of the anchor (`docs/tracking.md`).
+#[test]
+fn a_tighter_window_anchor_keeps_biased_detections_from_dragging_the_ego() {
+    let mut targets: Vec<Target> = (0..6)
+        .map(|i| Target {
+            start: Pose2::new(-10.0 + 12.0 * i as f64, if i % 2 == 0 { 5.0 } else { -5.0 }, 0.0),
+            speed_mps: 0.0,
+            yaw_rate_radps: 0.0,
+        })
+        .collect();
+    targets.push(Target { start: Pose2::new(20.0, 1.8, PI), speed_mps: 8.0, yaw_rate_radps: 0.0 });
+    targets.push(Target { start: Pose2::new(-8.0, 0.0, 0.0), speed_mps: 5.0, yaw_rate_radps: 0.0 });
+    let tight = JointGraphParams {
+        anchor_position_sigma_m: 0.01,
+        anchor_yaw_sigma_rad: 0.001,
+        ..JointGraphParams::default()
+    };
+    for seed in 0..3 {
+        let scene = Scene::new(120, targets.clone(), 300 + seed);
+        let mut frames = scene.frames(|_, _| true);
+        for f in &mut frames {
+            for d in &mut f.detections {
+                let r = d.x_m.hypot(d.y_m).max(1e-9);
+                let shrink = (r - 0.3).max(0.0) / r;
+                d.x_m *= shrink;
+                d.y_m *= shrink;
+            }
+        }
+        let worst = |params: JointGraphParams| {
+            let out = run(TrackerConfig::JointGraph(params).build().as_mut(), &frames);
+            out.iter()
+                .zip(&scene.ego)
+                .map(|(o, t)| (o.ego_pose.x_m - t.x_m).hypot(o.ego_pose.y_m - t.y_m))
+                .fold(0.0, f64::max)
+        };
+        let (tight_m, default_m) = (worst(tight.clone()), worst(JointGraphParams::default()));
+        assert!(tight_m < default_m, "seed {seed}: {tight_m} m against {default_m} m");
     }
 }
 

@@ -4,7 +4,7 @@
 
 use super::section::{from_section, SectionError};
 use serde::{Deserialize, Serialize};
-use slammot_algos::perception::ClusterScorer;
+use slammot_algos::perception::{ClusterScorer, LshapeTies};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -13,11 +13,16 @@ pub struct DetectorConfig {
     /// `algos/weights/cluster_mlp.json`, whose scores are calibrated probabilities;
     /// `heuristic`: the hand-written vehicle-likeness product of the classical detector.
     pub scorer: ClusterScorer,
+    /// Which of the L-shape fit's equally good angles a box takes: `first` (the default, the
+    /// angle the compiled-in classifier was trained with; it pulls headings towards the
+    /// sensor's axes) or `smallest-box` (the tied angle of the smallest bounding rectangle,
+    /// unbiased on turned cars; docs/detector.md, "Box headings").
+    pub lshape_ties: LshapeTies,
 }
 
 impl Default for DetectorConfig {
     fn default() -> Self {
-        Self { scorer: ClusterScorer::LearnedMlp }
+        Self { scorer: ClusterScorer::LearnedMlp, lshape_ties: LshapeTies::First }
     }
 }
 

@@ -33,6 +33,8 @@ pub fn detector(scn: &Scenario) -> ClassicalBevDetector {
     params.pillars.sensor_height_m = scn.sensors.lidar.mount_height_m;
     params.confidence.objects.scorer = scn.detector.scorer;
     params.decoder.objects.scorer = scn.detector.scorer;
+    params.confidence.objects.lshape_ties = scn.detector.lshape_ties;
+    params.decoder.objects.lshape_ties = scn.detector.lshape_ties;
     ClassicalBevDetector { params }
 }
 
@@ -97,4 +99,38 @@ pub fn build_stacks(
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::parse_scenario;
+    use slammot_algos::perception::{ClusterScorer, LshapeTies};
+
+    const SCENE: &str = r#"
+[scenario]
+name = "t"
+[[world.lanes]]
+id = "a"
+start = [0, 0]
+segments = [{ straight_m = 50 }]
+[[traffic.vehicles]]
+name = "v0"
+route = ["a"]
+is_cav = true
+"#;
+
+    #[test]
+    fn the_detector_section_reaches_both_of_the_detectors_cluster_stages() {
+        let plain = detector(&parse_scenario(SCENE, "t.toml").expect("scene"));
+        assert_eq!(plain.params.decoder.objects.lshape_ties, LshapeTies::First);
+        assert_eq!(plain.params.decoder.objects.scorer, ClusterScorer::LearnedMlp);
+        let text =
+            format!("{SCENE}[detector]\nscorer = \"heuristic\"\nlshape_ties = \"smallest-box\"\n");
+        let set = detector(&parse_scenario(&text, "t.toml").expect("scene"));
+        for objects in [set.params.decoder.objects, set.params.confidence.objects] {
+            assert_eq!(objects.lshape_ties, LshapeTies::SmallestBox);
+            assert_eq!(objects.scorer, ClusterScorer::Heuristic);
+        }
+    }
 }

@@ -35,4 +35,4 @@ pub use detector::{BevDetector, ClassicalBevDetector, DetectorParams, FrontEnd};
 pub use encoder::{encode_pillars, PillarParams, NUM_CHANNELS};
 pub use grid::{BevGrid, BinaryMask, FeatureMap};
 pub use nms::rotated_nms;
-pub use objects::{find_objects, ObjectCluster, ObjectParams};
+pub use objects::{find_objects, LshapeTies, ObjectCluster, ObjectParams};

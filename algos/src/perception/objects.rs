@@ -55,6 +55,30 @@ pub struct ObjectParams {
     /// cluster classifier ([`super::classifier`]) on the same cluster.
     #[serde(default)]
     pub scorer: ClusterScorer,
+    /// Which of the L-shape search's equally good angles a cluster's box takes.
+    #[serde(default)]
+    pub lshape_ties: LshapeTies,
+}
+
+/// The closeness criterion of the L-shape fit gives equal scores over a range of angles (every
+/// point within the floor of an edge); which one a box takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LshapeTies {
+    /// The first (smallest angle of the quarter-turn search): every heading is pulled towards
+    /// the sensor's axes, by up to half the tied range (measured: -0.015 rad on the bundled
+    /// curved road's moving cars; none on roads along the axes).
+    #[default]
+    First,
+    /// Among the tied angles, the one of the smallest bounding rectangle (the first of those on
+    /// a tie): unbiased on a turned face (measured: -0.004 rad on the curved road).
+    SmallestBox,
+}
+
+impl LshapeTies {
+    /// Every choice, with the name a scenario gives it.
+    pub const ALL: [(&'static str, LshapeTies); 2] =
+        [("first", LshapeTies::First), ("smallest-box", LshapeTies::SmallestBox)];
 }
 
 impl Default for ObjectParams {
@@ -77,6 +101,7 @@ impl Default for ObjectParams {
             min_band: 0.4,
             full_band: 0.8,
             scorer: ClusterScorer::Heuristic,
+            lshape_ties: LshapeTies::First,
         }
     }
 }
@@ -172,11 +197,12 @@ fn edge_distances(p: &[f64; 2], yaw: f64, e: &[f64; 4]) -> (f64, f64) {
 /// Search-based L-shape fit (closeness criterion): the yaw in [0, 90) degrees, 1 degree steps,
 /// whose rectangle has the points closest to its edges. Unlike the minimum-area rectangle it is
 /// not fooled by the two faces of an L (a right triangle has the same area in two poses).
-fn lshape_yaw(pts: &[[f64; 2]]) -> f64 {
-    let mut best = (0.0, f64::NEG_INFINITY);
+fn lshape_yaw(pts: &[[f64; 2]], ties: LshapeTies) -> f64 {
+    let mut scores = [0.0f64; LSHAPE_STEPS];
+    let mut areas = [0.0f64; LSHAPE_STEPS];
     let mut uv: Vec<[f64; 2]> = Vec::with_capacity(pts.len());
-    for k in 0..90 {
-        let yaw = f64::from(k).to_radians();
+    for (k, (score, area)) in scores.iter_mut().zip(&mut areas).enumerate() {
+        let yaw = lshape_angle(k as f64);
         // The projections of `spans` and `edge_distances`, computed once per angle.
         let (s, c) = yaw.sin_cos();
         uv.clear();
@@ -185,18 +211,53 @@ fn lshape_yaw(pts: &[[f64; 2]]) -> f64 {
         for &[u, v] in &uv {
             e = [e[0].min(u), e[1].max(u), e[2].min(v), e[3].max(v)];
         }
-        let score: f64 = uv
+        *area = (e[1] - e[0]) * (e[3] - e[2]);
+        *score = uv
             .iter()
             .map(|&[u, v]| {
                 let (du, dv) = ((u - e[0]).min(e[1] - u), (v - e[2]).min(e[3] - v));
                 1.0 / du.min(dv).max(CLOSENESS_FLOOR_M)
             })
             .sum();
-        if score > best.1 + 1e-9 {
-            best = (yaw, score);
+    }
+    lshape_angle(best_step(&scores, &areas, ties))
+}
+
+/// Angles of the L-shape search: 1 degree apart over a quarter turn (a rectangle repeats every
+/// quarter turn).
+const LSHAPE_STEPS: usize = 90;
+
+/// The yaw of search step `k` (fractional steps allowed) [rad].
+fn lshape_angle(k: f64) -> f64 {
+    k.to_radians()
+}
+
+/// The step of the best closeness score: the first one, or ([`LshapeTies::SmallestBox`]) among
+/// the tied steps (the run around the circle of steps that holds the first best one) the one
+/// whose bounding rectangle is smallest, the first of those on a tie.
+fn best_step(scores: &[f64], areas: &[f64], ties: LshapeTies) -> f64 {
+    let n = scores.len();
+    let mut first = 0;
+    for (k, &s) in scores.iter().enumerate() {
+        if s > scores[first] + 1e-9 {
+            first = k;
         }
     }
-    best.0
+    if ties == LshapeTies::First {
+        return first as f64;
+    }
+    let best = scores[first];
+    let tied = |k: usize| scores[k % n] >= best - 1e-9;
+    let ahead = (1..n).take_while(|&d| tied(first + d)).count();
+    let behind = (1..n - ahead).take_while(|&d| tied(first + n - d)).count();
+    let mut pick = first;
+    for d in 0..=(ahead + behind) {
+        let k = (first + n - behind + d) % n;
+        if areas[k] < areas[pick] - 1e-9 {
+            pick = k;
+        }
+    }
+    pick as f64
 }
 
 /// Grows `[lo, hi]` to at least `len`, keeping the end the viewer sees (`ray` = component of the
@@ -222,7 +283,7 @@ fn fit_box(
     ray: [f64; 2],
     p: &ObjectParams,
 ) -> (OrientedBox, f64, f64) {
-    let mut yaw = lshape_yaw(pts);
+    let mut yaw = lshape_yaw(pts, p.lshape_ties);
     let e0 = spans(pts, yaw);
     let mut e = [e0[0] - margin, e0[1] + margin, e0[2] - margin, e0[3] + margin];
     let (du, dv) = (e[1] - e[0], e[3] - e[2]);
@@ -372,4 +433,44 @@ pub fn cells_in_box(grid: &BevGrid, b: &OrientedBox) -> Vec<u32> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Points every 0.1 m on a 1.9 m face (a car seen from behind) at `deg` degrees.
+    fn face(deg: f64) -> Vec<[f64; 2]> {
+        let (s, c) = deg.to_radians().sin_cos();
+        (0..20).map(|i| 0.1 * f64::from(i) - 0.95).map(|t| [10.0 + c * t, 5.0 + s * t]).collect()
+    }
+
+    /// The angle between a fitted yaw and a face's direction, modulo a quarter turn [deg].
+    fn off_deg(yaw_rad: f64, deg: f64) -> f64 {
+        let d = (yaw_rad.to_degrees() - deg).rem_euclid(90.0);
+        d.min(90.0 - d)
+    }
+
+    #[test]
+    fn the_smallest_box_among_tied_angles_follows_a_turned_face_the_first_does_not() {
+        // Every angle within about 3 degrees of the face scores the same (each point within the
+        // closeness floor of an edge): the first of them is about 2 degrees short.
+        for deg in [10.3, 47.6, 80.2] {
+            let first = lshape_yaw(&face(deg), LshapeTies::First);
+            let smallest = lshape_yaw(&face(deg), LshapeTies::SmallestBox);
+            assert!(
+                off_deg(smallest, deg) < 1.0,
+                "{deg}: smallest box at {}",
+                smallest.to_degrees()
+            );
+            assert!(off_deg(first, deg) > 1.5, "{deg}: first at {}", first.to_degrees());
+        }
+    }
+
+    #[test]
+    fn tied_angles_around_the_search_start_wrap() {
+        // Ties run from 87 to 3 degrees (through 0): the smallest box is at 0 or 1 degree.
+        let smallest = lshape_yaw(&face(0.4), LshapeTies::SmallestBox);
+        assert!(off_deg(smallest, 0.4) < 1.0, "{}", smallest.to_degrees());
+    }
 }
