@@ -31,10 +31,10 @@ pub fn detector(scn: &Scenario) -> ClassicalBevDetector {
     let mut params = DetectorParams::default();
     params.pillars.grid = BevGrid::square_51_2m();
     params.pillars.sensor_height_m = scn.sensors.lidar.mount_height_m;
-    params.confidence.objects.scorer = scn.detector.scorer;
-    params.decoder.objects.scorer = scn.detector.scorer;
-    params.confidence.objects.lshape_ties = scn.detector.lshape_ties;
-    params.decoder.objects.lshape_ties = scn.detector.lshape_ties;
+    for objects in [&mut params.confidence.objects, &mut params.decoder.objects] {
+        objects.scorer = scn.detector.scorer;
+        objects.lshape_ties = scn.detector.lshape_ties;
+    }
     ClassicalBevDetector { params }
 }
 
@@ -107,18 +107,8 @@ mod tests {
     use crate::scenario::parse_scenario;
     use slammot_algos::perception::{ClusterScorer, LshapeTies};
 
-    const SCENE: &str = r#"
-[scenario]
-name = "t"
-[[world.lanes]]
-id = "a"
-start = [0, 0]
-segments = [{ straight_m = 50 }]
-[[traffic.vehicles]]
-name = "v0"
-route = ["a"]
-is_cav = true
-"#;
+    /// A bundled scene without a `[detector]` section.
+    const SCENE: &str = include_str!("../../scenarios/t_junction.toml");
 
     #[test]
     fn the_detector_section_reaches_both_of_the_detectors_cluster_stages() {

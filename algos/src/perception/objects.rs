@@ -75,12 +75,6 @@ pub enum LshapeTies {
     SmallestBox,
 }
 
-impl LshapeTies {
-    /// Every choice, with the name a scenario gives it.
-    pub const ALL: [(&'static str, LshapeTies); 2] =
-        [("first", LshapeTies::First), ("smallest-box", LshapeTies::SmallestBox)];
-}
-
 impl Default for ObjectParams {
     fn default() -> Self {
         Self {
@@ -202,7 +196,7 @@ fn lshape_yaw(pts: &[[f64; 2]], ties: LshapeTies) -> f64 {
     let mut areas = [0.0f64; LSHAPE_STEPS];
     let mut uv: Vec<[f64; 2]> = Vec::with_capacity(pts.len());
     for (k, (score, area)) in scores.iter_mut().zip(&mut areas).enumerate() {
-        let yaw = lshape_angle(k as f64);
+        let yaw = lshape_angle(k);
         // The projections of `spans` and `edge_distances`, computed once per angle.
         let (s, c) = yaw.sin_cos();
         uv.clear();
@@ -227,15 +221,15 @@ fn lshape_yaw(pts: &[[f64; 2]], ties: LshapeTies) -> f64 {
 /// quarter turn).
 const LSHAPE_STEPS: usize = 90;
 
-/// The yaw of search step `k` (fractional steps allowed) [rad].
-fn lshape_angle(k: f64) -> f64 {
-    k.to_radians()
+/// The yaw of search step `k` [rad].
+fn lshape_angle(k: usize) -> f64 {
+    (k as f64).to_radians()
 }
 
 /// The step of the best closeness score: the first one, or ([`LshapeTies::SmallestBox`]) among
 /// the tied steps (the run around the circle of steps that holds the first best one) the one
 /// whose bounding rectangle is smallest, the first of those on a tie.
-fn best_step(scores: &[f64], areas: &[f64], ties: LshapeTies) -> f64 {
+fn best_step(scores: &[f64], areas: &[f64], ties: LshapeTies) -> usize {
     let n = scores.len();
     let mut first = 0;
     for (k, &s) in scores.iter().enumerate() {
@@ -244,7 +238,7 @@ fn best_step(scores: &[f64], areas: &[f64], ties: LshapeTies) -> f64 {
         }
     }
     if ties == LshapeTies::First {
-        return first as f64;
+        return first;
     }
     let best = scores[first];
     let tied = |k: usize| scores[k % n] >= best - 1e-9;
@@ -257,7 +251,7 @@ fn best_step(scores: &[f64], areas: &[f64], ties: LshapeTies) -> f64 {
             pick = k;
         }
     }
-    pick as f64
+    pick
 }
 
 /// Grows `[lo, hi]` to at least `len`, keeping the end the viewer sees (`ray` = component of the
