@@ -10,7 +10,7 @@ use slammot_algos::geometry::lie::Covariance;
 use slammot_algos::geometry::{wrap_angle, Pose2};
 use slammot_algos::tracking::{
     JointGraphParams, JointGraphTracker, KalmanParams, ObjectDetection, Track, Tracker,
-    TrackerConfig, TrackerFrame, TrackerOutput,
+    TrackerConfig, TrackerFrame, TrackerOutput, WindowAnchor,
 };
 use std::f64::consts::PI;
 
@@ -266,8 +266,14 @@ fn sparse_random_clutter_spawns_no_confirmed_track() {
 
 /// A drifting odometry (a yaw bias of 0.003 rad and a scale error of 2 % per frame, plus
 /// noise) and an indirect pose (0.1 m, 0.01 rad noise, stated in its covariance) at every second
-/// keyframe: over the last 50 of 150 frames, the joint graph's ego pose is on average at most
-/// half as far from the truth as the odometry, and within 0.5 m, for 5 seeds.
+/// keyframe: over the last 50 of 150 frames, for 5 seeds and both window anchors, the joint
+/// graph's ego pose is on average
+/// - within 0.3 m of the truth, at most a twentieth of the odometry's error, when the graph's
+///   odometry sigmas state the drift (0.04 m, 0.006 rad per keyframe of two frames);
+/// - within 1.2 m, at most a tenth of the odometry's error, with the default sigmas (0.02 m,
+///   0.002 rad), which understate it threefold: the marginal anchor trusts them and carries
+///   more of the drift from slide to slide than the estimate anchor does (0.8-1.0 m against
+///   0.27-0.36 m).
 #[test]
 fn joint_graph_ego_pose_beats_the_odometry_with_indirect_poses() {
     for seed in 0..5 {
@@ -308,31 +314,43 @@ fn joint_graph_ego_pose_beats_the_odometry_with_indirect_poses() {
                 detections: Vec::new(),
             })
             .collect();
-        let out = run(joint().as_mut(), &frames);
-        let err = |p: &Pose2, k: usize| (p.x_m - truth[k].x_m).hypot(p.y_m - truth[k].y_m);
-        let (mut joint_err, mut odom_err) = (0.0, 0.0);
-        for k in 100..150 {
-            joint_err += err(&out[k].ego_pose, k) / 50.0;
-            odom_err += err(&odometry[k], k) / 50.0;
+        let stated = JointGraphParams {
+            odometry_position_sigma_m: 0.04,
+            odometry_yaw_sigma_rad: 0.006,
+            ..Default::default()
+        };
+        for (params, bound_m, ratio) in
+            [(stated, 0.3, 0.05), (JointGraphParams::default(), 1.2, 0.1)]
+        {
+            for window_anchor in [WindowAnchor::Estimate, WindowAnchor::Marginal] {
+                let sigma_m = params.odometry_position_sigma_m;
+                let params = JointGraphParams { window_anchor, ..params.clone() };
+                let out = run(TrackerConfig::JointGraph(params).build().as_mut(), &frames);
+                let err = |p: &Pose2, k: usize| (p.x_m - truth[k].x_m).hypot(p.y_m - truth[k].y_m);
+                let (mut joint_err, mut odom_err) = (0.0, 0.0);
+                for k in 100..150 {
+                    joint_err += err(&out[k].ego_pose, k) / 50.0;
+                    odom_err += err(&odometry[k], k) / 50.0;
+                }
+                let what = format!(
+                    "seed {seed}, {window_anchor:?}, odometry sigma {sigma_m} m: \
+                     joint {joint_err} m, odometry {odom_err} m"
+                );
+                assert!(joint_err < ratio * odom_err, "{what}");
+                assert!(joint_err < bound_m, "{what}");
+            }
         }
-        assert!(
-            joint_err < 0.5 * odom_err,
-            "seed {seed}: joint {joint_err} m, odometry {odom_err} m"
-        );
-        assert!(joint_err < 0.5, "seed {seed}: joint {joint_err} m");
     }
 }
 
-/// The window's anchor trades two things. Exact odometry among parked and moving objects whose
-/// boxes are all seen 0.3 m nearer the sensor than they are (a partly seen car grown by too short
-/// a size prior), noisy (0.2 m, 0.05 rad), over 120 frames (60 keyframes, 50 slides of the
-/// 10-keyframe window): a tight anchor (1 cm, 1 mrad) keeps the ego nearer the truth than the
-/// default (5 cm, 5 mrad), whose every slide keeps what the objects pulled the window by, for 3
-/// seeds. The default stays loose so that inter-vehicle factors can pull a drifting odometry
-/// back (`joint_graph_ego_pose_beats_the_odometry_with_indirect_poses`, which the tight anchor
-/// fails); the fix of both is a marginal prior in place of the anchor (`docs/tracking.md`).
+/// The marginal anchor keeps biased detections from dragging the ego. Exact odometry among
+/// parked and moving objects whose boxes are all seen 0.3 m nearer the sensor than they are (a
+/// partly seen car grown by too short a size prior), noisy (0.2 m, 0.05 rad), over 120 frames
+/// (60 keyframes, 50 slides of the 10-keyframe window): the ego's worst position error with
+/// the marginal anchor is below the estimate anchor's, whose every slide keeps what the objects
+/// pulled the window by, for 3 seeds (0.05-0.09 m against 0.07-0.23 m).
 #[test]
-fn a_tighter_window_anchor_keeps_biased_detections_from_dragging_the_ego() {
+fn the_marginal_anchor_keeps_biased_detections_from_dragging_the_ego() {
     let mut targets: Vec<Target> = (0..6)
         .map(|i| Target {
             start: Pose2::new(-10.0 + 12.0 * i as f64, if i % 2 == 0 { 5.0 } else { -5.0 }, 0.0),
@@ -342,11 +360,6 @@ fn a_tighter_window_anchor_keeps_biased_detections_from_dragging_the_ego() {
         .collect();
     targets.push(Target { start: Pose2::new(20.0, 1.8, PI), speed_mps: 8.0, yaw_rate_radps: 0.0 });
     targets.push(Target { start: Pose2::new(-8.0, 0.0, 0.0), speed_mps: 5.0, yaw_rate_radps: 0.0 });
-    let tight = JointGraphParams {
-        anchor_position_sigma_m: 0.01,
-        anchor_yaw_sigma_rad: 0.001,
-        ..JointGraphParams::default()
-    };
     for seed in 0..3 {
         let scene = Scene::new(120, targets.clone(), 300 + seed);
         let mut frames = scene.frames(|_, _| true);
@@ -358,15 +371,17 @@ fn a_tighter_window_anchor_keeps_biased_detections_from_dragging_the_ego() {
                 d.y_m *= shrink;
             }
         }
-        let worst = |params: JointGraphParams| {
+        let worst = |window_anchor: WindowAnchor| {
+            let params = JointGraphParams { window_anchor, ..JointGraphParams::default() };
             let out = run(TrackerConfig::JointGraph(params).build().as_mut(), &frames);
             out.iter()
                 .zip(&scene.ego)
                 .map(|(o, t)| (o.ego_pose.x_m - t.x_m).hypot(o.ego_pose.y_m - t.y_m))
                 .fold(0.0, f64::max)
         };
-        let (tight_m, default_m) = (worst(tight.clone()), worst(JointGraphParams::default()));
-        assert!(tight_m < default_m, "seed {seed}: {tight_m} m against {default_m} m");
+        let (marginal_m, estimate_m) =
+            (worst(WindowAnchor::Marginal), worst(WindowAnchor::Estimate));
+        assert!(marginal_m < estimate_m, "seed {seed}: {marginal_m} m against {estimate_m} m");
     }
 }
 

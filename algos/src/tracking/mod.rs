@@ -36,7 +36,7 @@ pub mod joint;
 pub mod kalman;
 pub mod management;
 
-pub use joint::{JointGraphParams, JointGraphTracker};
+pub use joint::{JointGraphParams, JointGraphTracker, WindowAnchor};
 pub use kalman::{KalmanCvTracker, KalmanParams};
 pub use management::ManagementParams;
 

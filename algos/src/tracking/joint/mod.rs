@@ -24,9 +24,12 @@
 //!   A state whose frame has no detection for it (the null component) is held by its motion
 //!   factors alone.
 //! - **Window.** The last `window_keyframes` keyframes (default 10) and at most
-//!   `window_frames` frames (default 60). Older variables are *dropped*, not marginalised: the
-//!   oldest kept keyframe gets a prior at its last estimate (`anchor_*`), and each track's
-//!   oldest kept state a prior at its last estimate (`state_anchor_*`).
+//!   `window_frames` frames (default 60). Older object states are *dropped*: each track's
+//!   oldest kept state gets a prior at its last estimate (`state_anchor_*`). The oldest kept
+//!   keyframe gets, by `window_anchor`, a prior at its last estimate with fixed sigmas
+//!   (`estimate`, `anchor_*`) or the marginal of the ego chain (`marginal`: the dropped
+//!   keyframe's prior, inter-vehicle and odometry factors folded in by a Schur complement; its
+//!   perception factors are dropped, see `marginal`).
 //! - **Solver.** Levenberg-Marquardt (`solver`) over the whole window after every frame,
 //!   warm-started from the previous solution (new variables from odometry and CTRV
 //!   predictions) and the previous damping: a windowed batch solver, not iSAM2.
@@ -34,8 +37,8 @@
 //!   its frame's detections or the null component, one detection per state of a frame.
 //!
 //! Files: [`state`] (the object state, CTRV), [`factors`] (eqs. 5-7 and the object prior),
-//! `mixture`, `graph` (variables and linearisation), `solver`, `normal` (the normal equations'
-//! block pattern), [`params`],
+//! `mixture`, `graph` (variables and linearisation), `marginal` (the window's ego anchor),
+//! `solver`, `normal` (the normal equations' block pattern), [`params`],
 //! `tracker` (the per-frame recipe and the track management), `g2o` (the window as a g2o file:
 //! ego keyframes oldest first, then object states by track id then time; see
 //! [`Tracker::write_g2o`](crate::tracking::Tracker::write_g2o)).
@@ -43,6 +46,7 @@
 pub mod factors;
 mod g2o;
 mod graph;
+mod marginal;
 mod mixture;
 mod normal;
 pub mod params;
@@ -50,6 +54,6 @@ mod solver;
 pub mod state;
 mod tracker;
 
-pub use params::JointGraphParams;
+pub use params::{JointGraphParams, WindowAnchor};
 pub use state::ObjectState;
 pub use tracker::JointGraphTracker;

@@ -1,6 +1,7 @@
 //! Settings of the `joint-graph` tracker, with defaults for 10 Hz frames of cars.
 
 use super::super::{check_positive, ManagementParams};
+pub use super::marginal::WindowAnchor;
 use crate::slam::backend::LmParams;
 use serde::{Deserialize, Serialize};
 
@@ -21,6 +22,10 @@ pub struct JointGraphParams {
     pub anchor_position_sigma_m: f64,
     /// The same prior's yaw [rad].
     pub anchor_yaw_sigma_rad: f64,
+    /// How the oldest kept keyframe is anchored after a slide: `"estimate"` (a prior at its last
+    /// estimate with the `anchor_*` sigmas) or `"marginal"` (the dropped keyframe marginalised
+    /// out of the ego chain; the `anchor_*` sigmas then hold the first keyframe only).
+    pub window_anchor: WindowAnchor,
     /// Detection noise of a box centre, x and y [m].
     pub detection_position_sigma_m: f64,
     /// Detection noise of a box heading [rad].
@@ -71,6 +76,7 @@ impl Default for JointGraphParams {
             odometry_yaw_sigma_rad: 0.002,
             anchor_position_sigma_m: 0.05,
             anchor_yaw_sigma_rad: 0.005,
+            window_anchor: WindowAnchor::default(),
             detection_position_sigma_m: 0.3,
             detection_yaw_sigma_rad: 0.1,
             detection_heading_ambiguous: true,

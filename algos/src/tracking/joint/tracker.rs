@@ -10,7 +10,8 @@
 //!      track with a single detection takes the nearest detection within reach as the warm
 //!      start (two-point initialisation of its speed)
 //!   4. slide the window: at most window_keyframes keyframes and window_frames frames; the
-//!      oldest kept keyframe and each track's oldest kept state get a prior at their estimate
+//!      oldest kept keyframe gets the ego chain's marginal (or, with window_anchor = "estimate",
+//!      a prior at its estimate), each track's oldest kept state a prior at its estimate
 //!   5. build the graph and solve it (LM, warm start: the estimates and the damping carry over)
 //!   6. track management on the solution: the mixture's choice at this frame is a hit or a miss;
 //!      expired tracks go; detections no state took and farther than birth_gate_m from every
@@ -19,6 +20,7 @@
 
 use super::factors::{CtrvMotionFactor, ObjectPriorFactor, StateInformation, VelocityFactor};
 use super::graph::{JointFactor, JointGraph};
+use super::marginal::{marginalize_front, WindowAnchor};
 use super::mixture::PerceptionGroup;
 use super::solver::{solve, Assembly};
 use super::state::ObjectState;
@@ -81,8 +83,9 @@ pub struct JointGraphTracker {
     frames: VecDeque<FrameSlot>,
     tracks: Vec<ObjectTrack>,
     ids: IdAllocator,
-    /// The prior on `keyframes.front()`.
+    /// The prior on `keyframes.front()`: its mean and information.
     ego_anchor: Pose2,
+    ego_anchor_information: Information,
     last_stamp_ns: Option<u64>,
     next_frame: u64,
     next_keyframe: u64,
@@ -110,6 +113,7 @@ impl JointGraphTracker {
             tracks: Vec::new(),
             ids: IdAllocator::default(),
             ego_anchor: Pose2::IDENTITY,
+            ego_anchor_information: Information::zeros(),
             last_stamp_ns: None,
             next_frame: 0,
             next_keyframe: 0,
@@ -162,6 +166,7 @@ impl JointGraphTracker {
             Some(k) => k.estimate.compose(&k.odometry.between(&frame.odometry_pose)),
             None => {
                 self.ego_anchor = frame.odometry_pose;
+                self.ego_anchor_information = self.fixed_anchor_information();
                 frame.odometry_pose
             }
         };
@@ -249,17 +254,57 @@ impl JointGraphTracker {
         ]))
     }
 
+    fn fixed_anchor_information(&self) -> Information {
+        let p = &self.params;
+        diagonal3(
+            p.anchor_position_sigma_m.powi(-2),
+            p.anchor_position_sigma_m.powi(-2),
+            p.anchor_yaw_sigma_rad.powi(-2),
+        )
+    }
+
+    fn odometry_information(&self) -> Information {
+        let p = &self.params;
+        diagonal3(
+            p.odometry_position_sigma_m.powi(-2),
+            p.odometry_position_sigma_m.powi(-2),
+            p.odometry_yaw_sigma_rad.powi(-2),
+        )
+    }
+
+    /// The odometry factor (eq. 3) from keyframe `from` to the next one.
+    fn odometry_factor(&self, from: &KeyframeSlot, to: &KeyframeSlot) -> BetweenFactor {
+        BetweenFactor::new(0, 1, from.odometry.between(&to.odometry), self.odometry_information())
+    }
+
+    /// The oldest keyframe leaves the window: the next one takes the anchor (`window_anchor`).
+    fn drop_front_keyframe(&mut self) {
+        let Some(front) = self.keyframes.pop_front() else { return };
+        let Some(next) = self.keyframes.front() else { return };
+        let marginal = match self.params.window_anchor {
+            WindowAnchor::Estimate => None,
+            WindowAnchor::Marginal => {
+                let prior = PriorFactor::new(0, self.ego_anchor, self.ego_anchor_information);
+                let inter =
+                    front.indirect.map(|(pose, info)| InterVehicleFactor::new(0, pose, info));
+                let odometry = self.odometry_factor(&front, next);
+                marginalize_front(
+                    &prior,
+                    inter.as_ref(),
+                    &odometry,
+                    &front.estimate,
+                    &next.estimate,
+                )
+            }
+        };
+        (self.ego_anchor, self.ego_anchor_information) =
+            marginal.unwrap_or_else(|| (next.estimate, self.fixed_anchor_information()));
+    }
+
     /// Step 4.
     fn slide(&mut self) {
-        let mut dropped_keyframe = false;
         while self.keyframes.len() > self.params.window_keyframes {
-            self.keyframes.pop_front();
-            dropped_keyframe = true;
-        }
-        if dropped_keyframe {
-            if let Some(front) = self.keyframes.front() {
-                self.ego_anchor = front.estimate;
-            }
+            self.drop_front_keyframe();
         }
         let first_keyframe = self.keyframes.front().map_or(0, |k| k.number);
         while let Some(front) = self.frames.front() {
@@ -292,24 +337,13 @@ impl JointGraphTracker {
             ego: self.keyframes.iter().map(|k| k.estimate).collect(),
             ..Default::default()
         };
-        let anchor = diagonal3(
-            p.anchor_position_sigma_m.powi(-2),
-            p.anchor_position_sigma_m.powi(-2),
-            p.anchor_yaw_sigma_rad.powi(-2),
-        );
         g.factors.push(JointFactor::EgoPrior {
             ego: 0,
-            f: PriorFactor::new(0, self.ego_anchor, anchor),
+            f: PriorFactor::new(0, self.ego_anchor, self.ego_anchor_information),
         });
-        let odometry = diagonal3(
-            p.odometry_position_sigma_m.powi(-2),
-            p.odometry_position_sigma_m.powi(-2),
-            p.odometry_yaw_sigma_rad.powi(-2),
-        );
         for (i, kf) in self.keyframes.iter().enumerate() {
             if i > 0 {
-                let z = self.keyframes[i - 1].odometry.between(&kf.odometry);
-                let f = BetweenFactor::new(0, 1, z, odometry);
+                let f = self.odometry_factor(&self.keyframes[i - 1], kf);
                 g.factors.push(JointFactor::Odometry { from: i - 1, to: i, f });
             }
             if let Some((pose, info)) = kf.indirect {
