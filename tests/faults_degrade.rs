@@ -1,7 +1,8 @@
-//! Faults degrade gracefully (`scenarios/faults.toml`: the intersection with `ce` on 802.11p):
-//! under burst loss, a blackout, a dropout of the ego's radio and bit corruption the ego's AP
-//! falls back towards what it detects alone and not below it, and where the fault takes every
-//! message the run is the single-vehicle run, to the bit.
+//! Faults degrade gracefully (`scenarios/faults.toml`: the intersection with `ce` and
+//! place-recognition cooperative SLAM on 802.11p): under burst loss, a blackout, a dropout of the
+//! ego's radio and bit corruption the ego's AP falls back towards what it detects alone and not
+//! below it, and where the fault takes every message the run is the single-vehicle run, to the
+//! bit (AP, MOTA, IDF1 and the ego pose).
 //!
 //! Runs are shortened to 3 s, seed 1.
 
@@ -33,14 +34,16 @@ fn dropout(node: i64, end_s: f64) -> Value {
     Value::Array(vec![Value::Table(t)])
 }
 
+/// The single-vehicle run: neither cooperative stage talks.
 fn alone() -> Metrics {
-    run(&[("perception.policy", "none".into())])
+    run(&[("perception.policy", "none".into()), ("cslam.policy", "none".into())])
 }
 
 /// The faults that take every message of the run: the ego's AP is its own.
 #[test]
 fn faults_that_take_every_message_leave_the_single_vehicle_run() {
-    let alone_ap = must(&alone(), "ap_50", SEED);
+    let alone = alone();
+    let alone_ap = must(&alone, "ap_50", SEED);
     let clean = run(&[]);
     assert!(
         must(&clean, "ap_50", SEED) > alone_ap,
@@ -58,14 +61,22 @@ fn faults_that_take_every_message_leave_the_single_vehicle_run() {
         assert_eq!(received, 0.0, "{key}: feature messages decoded");
         assert_eq!(must(&m, "ap_50", SEED), alone_ap, "{key}: AP differs from the ego alone");
         assert_eq!(must(&m, "fused_neighbours_per_frame", SEED), 0.0, "{key}: fused");
+        // The ego's tracks and pose are the single-vehicle ones too. (`cslam_*` counts every
+        // CAV's graph: with only the ego's radio down the other CAVs still cooperate.)
+        for metric in ["mota", "idf1", "track_ego_ate_rmse_m", "cslam_cav_w_ate_rmse_m"] {
+            let (got, want) = (must(&m, metric, SEED), must(&alone, metric, SEED));
+            assert_eq!(got, want, "{key}: {metric} differs from the ego alone");
+        }
     }
 }
 
-/// As a fault grows, AP@0.5 moves from the clean run's towards the ego's own, never below it.
+/// As a fault grows, AP@0.5 and MOTA move from the clean run's towards the ego's own, never
+/// below it.
 #[test]
-fn ap_falls_back_towards_the_single_vehicle_value() {
-    let alone_ap = must(&alone(), "ap_50", SEED);
-    let clean_ap = must(&run(&[]), "ap_50", SEED);
+fn ap_and_mota_fall_back_towards_the_single_vehicle_value() {
+    let (alone, clean) = (alone(), run(&[]));
+    let (alone_ap, clean_ap) = (must(&alone, "ap_50", SEED), must(&clean, "ap_50", SEED));
+    let (alone_mota, clean_mota) = (must(&alone, "mota", SEED), must(&clean, "mota", SEED));
     let burst = |p: f64| -> Vec<(&'static str, Value)> {
         vec![
             ("channel.faults.burst_loss.p_bad_to_good", 0.1.into()),
@@ -87,6 +98,11 @@ fn ap_falls_back_towards_the_single_vehicle_value() {
             "{name}: AP@0.5 {ap} below the ego alone {alone_ap} (clean {clean_ap})"
         );
         assert!(ap <= clean_ap + BELOW_ALONE_TOL, "{name}: AP@0.5 {ap} above clean {clean_ap}");
+        let mota = must(&m, "mota", SEED);
+        assert!(
+            (alone_mota - BELOW_ALONE_TOL..=clean_mota + BELOW_ALONE_TOL).contains(&mota),
+            "{name}: MOTA {mota} outside [alone {alone_mota}, clean {clean_mota}]"
+        );
         // The fault is in force: some message of the handshake or its payload is lost (a kind
         // that was never offered has no ratio).
         let kinds = ["perception_request", "perception_reply", "features"];

@@ -81,40 +81,14 @@ pub fn sweep(a: SweepArgs) -> Result<(), CliError> {
     }
 }
 
-/// Rows of `csv` whose columns match `filter`, written next to the plot.
-fn filtered_csv(
-    csv: &Path,
-    filter: &BTreeMap<String, String>,
-    out: &Path,
-) -> Result<PathBuf, String> {
-    let mut rdr = csv::Reader::from_path(csv).map_err(|e| e.to_string())?;
-    let headers = rdr.headers().map_err(|e| e.to_string())?.clone();
-    let mut cols = Vec::new();
-    for (k, v) in filter {
-        let i = headers.iter().position(|h| h == k).ok_or_else(|| {
-            format!("no column '{k}'; columns: {}", headers.iter().collect::<Vec<_>>().join(", "))
-        })?;
-        cols.push((i, v));
-    }
-    let mut w = csv::Writer::from_path(out).map_err(|e| e.to_string())?;
-    w.write_record(&headers).map_err(|e| e.to_string())?;
-    for rec in rdr.records() {
-        let rec = rec.map_err(|e| e.to_string())?;
-        if cols.iter().all(|(i, v)| rec.get(*i) == Some(v.as_str())) {
-            w.write_record(&rec).map_err(|e| e.to_string())?;
-        }
-    }
-    w.flush().map_err(|e| e.to_string())?;
-    Ok(out.to_path_buf())
-}
-
 fn draw_plots(csv: &Path, plots: &[PlotSpec], out: &Path) -> Result<(), CliError> {
     for p in plots {
         let stem = out.join(p.file_stem());
         let source = if p.filter.is_empty() {
             csv.to_path_buf()
         } else {
-            match filtered_csv(csv, &p.filter, &PathBuf::from(format!("{}.csv", stem.display()))) {
+            let rows = PathBuf::from(format!("{}.csv", stem.display()));
+            match slammot_reports::plot::write_filtered_csv(csv, &p.filter, &rows) {
                 Ok(f) => f,
                 Err(e) => {
                     eprintln!("plot {} vs {} skipped: {e}", p.y, p.x);

@@ -249,19 +249,59 @@ fn published_markdown(rows: &[PublishedRow]) -> String {
     s
 }
 
+/// The radios of a results file, in order of first appearance.
+fn radios(csv: &Path) -> Vec<String> {
+    let Ok(mut rdr) = csv::Reader::from_path(csv) else { return Vec::new() };
+    let Some(col) = rdr.headers().ok().and_then(|h| h.iter().position(|c| c == "channel.model"))
+    else {
+        return Vec::new();
+    };
+    let mut out: Vec<String> = Vec::new();
+    for rec in rdr.records().flatten() {
+        if let Some(r) = rec.get(col).filter(|r| !out.iter().any(|o| o == r)) {
+            out.push(r.to_string());
+        }
+    }
+    out
+}
+
+/// The x column of a radio's plot: on the ideal radio what was offered (it is all delivered),
+/// on a real one what reached the ego (`commvol_ego_log2` -> `commvol_ego_delivered_log2`).
+fn x_for_radio(x: &str, radio: &str) -> String {
+    match (radio, x.strip_suffix("_log2")) {
+        ("ideal", _) | (_, None) => x.to_string(),
+        (_, Some(stem)) if stem.ends_with("_delivered") => x.to_string(),
+        (_, Some(stem)) => format!("{stem}_delivered_log2"),
+    }
+}
+
 /// The trade-off plots of a scene (Tables 4 and 6): each y against the x column, one line per
-/// series; a plot that cannot be drawn is reported and skipped.
+/// series, one plot per radio (`table{N}_{scene}_{y}_{radio}`, the radio's rows written beside
+/// it as `.csv`); a plot that cannot be drawn is reported and skipped.
 pub fn plot(spec: &TableSpec, scene: &str, csv: &Path, out: &Path) {
     let Some((x, ys)) = &spec.plot else { return };
-    for y in ys {
-        let stem = out.join(format!("table{}_{scene}_{y}", spec.number));
-        match slammot_reports::plot::plot_from_csv(csv, x, y, Some("series"), &stem) {
-            Ok(files) => {
-                for f in files {
-                    println!("plot: {}", f.display());
+    for radio in radios(csv) {
+        let x = x_for_radio(x, &radio);
+        for y in ys {
+            let stem = out.join(format!("table{}_{scene}_{y}_{radio}", spec.number));
+            let rows = PathBuf::from(format!("{}.csv", stem.display()));
+            let filter = BTreeMap::from([("channel.model".to_string(), radio.clone())]);
+            let drawn = slammot_reports::plot::write_filtered_csv(csv, &filter, &rows)
+                .map_err(|e| e.to_string())
+                .and_then(|rows| {
+                    slammot_reports::plot::plot_from_csv(&rows, &x, y, Some("series"), &stem)
+                        .map_err(|e| e.to_string())
+                });
+            match drawn {
+                Ok(files) => {
+                    for f in files {
+                        println!("plot: {}", f.display());
+                    }
+                }
+                Err(e) => {
+                    eprintln!("table {} {scene} {radio}: plot of {y} skipped: {e}", spec.number)
                 }
             }
-            Err(e) => eprintln!("table {} {scene}: plot of {y} skipped: {e}", spec.number),
         }
     }
 }
@@ -270,6 +310,44 @@ pub fn plot(spec: &TableSpec, scene: &str, csv: &Path, out: &Path) {
 mod tests {
     use super::*;
     use crate::tables::spec::table;
+
+    #[test]
+    fn a_real_radio_is_plotted_against_the_delivered_bytes() {
+        assert_eq!(x_for_radio("commvol_ego_log2", "ideal"), "commvol_ego_log2");
+        assert_eq!(x_for_radio("commvol_ego_log2", "80211p"), "commvol_ego_delivered_log2");
+        assert_eq!(
+            x_for_radio("commvol_ego_delivered_log2", "80211p"),
+            "commvol_ego_delivered_log2"
+        );
+        assert_eq!(x_for_radio("budget", "80211p"), "budget");
+    }
+
+    #[test]
+    fn trade_off_plots_are_drawn_per_radio_from_that_radio_s_rows() {
+        let dir = tempfile::tempdir().expect("tmp");
+        let csv = dir.path().join("results.csv");
+        std::fs::write(
+            &csv,
+            "series,channel.model,commvol_ego_log2,commvol_ego_delivered_log2,ap_50,mota,track_ego_ate_rmse_m\n\
+             ce 0.1,ideal,14,14,0.8,0.9,0.03\n\
+             ce 0.1,80211p,14,12,0.7,0.8,0.04\n\
+             full,ideal,23,23,0.75,0.85,0.02\n\
+             full,80211p,23,2,0.5,0.6,0.05\n",
+        )
+        .expect("write");
+        let spec = table(6).expect("table 6");
+        plot(&spec, "intersection", &csv, dir.path());
+        for radio in ["ideal", "80211p"] {
+            for y in ["ap_50", "mota", "track_ego_ate_rmse_m"] {
+                let stem = format!("table6_intersection_{y}_{radio}");
+                assert!(dir.path().join(format!("{stem}.png")).exists(), "{stem}.png");
+                let rows = std::fs::read_to_string(dir.path().join(format!("{stem}.csv")))
+                    .expect("the radio's rows");
+                assert_eq!(rows.lines().count(), 3, "{stem}: header and two rows");
+                assert!(rows.lines().skip(1).all(|l| l.contains(&format!(",{radio},"))));
+            }
+        }
+    }
 
     #[test]
     fn rows_average_over_seeds_and_take_the_papers_value_of_the_same_scene() {

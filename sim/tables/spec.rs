@@ -271,15 +271,17 @@ fn tracked(mut s: Series) -> Series {
 fn table6() -> TableSpec {
     TableSpec {
         number: 6,
-        title: "Detection AP@0.5 and tracking MOTA against CommVol",
+        title: "Detection AP@0.5, tracking MOTA and the joint graph's ego ATE against CommVol",
         scenes: vec!["curved_road", "intersection"],
         series: perception_series().into_iter().map(tracked).collect(),
+        // The paper's Table 6 has no ATE column: ours is printed without a counterpart.
         metrics: vec![
             metric("ap_50", "ap_50"),
             metric("mota", "mota"),
+            metric("track_ego_ate_rmse_m", "ego_ate_rmse_m"),
             metric("commvol_ego_log2", "commvol_log2"),
         ],
-        plot: Some(("commvol_ego_log2", vec!["ap_50", "mota"])),
+        plot: Some(("commvol_ego_log2", vec!["ap_50", "mota", "track_ego_ate_rmse_m"])),
         same_scenes: true,
     }
 }

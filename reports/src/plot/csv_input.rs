@@ -1,6 +1,7 @@
 //! Plots straight from a tidy CSV (one row per run: policy, seed, budget, metrics, ...).
 
 use super::{aggregate_rows, plot_tradeoff_with_references, PlotError, Spread};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Files written and how many rows were used or skipped.
@@ -107,4 +108,33 @@ pub fn plot_from_csv_summary(
     let files =
         plot_tradeoff_with_references(&title, &x_label, y_col, &series, &references, out_stem)?;
     Ok(CsvPlotSummary { files, rows_used: rows.len(), rows_skipped: skipped, references })
+}
+
+/// The rows of `csv` whose columns equal `filter`'s values, with its header, written to `out`
+/// (the source of a plot drawn from part of a results file); an error names a missing column
+/// and lists those that exist.
+pub fn write_filtered_csv(
+    csv: &Path,
+    filter: &BTreeMap<String, String>,
+    out: &Path,
+) -> Result<PathBuf, String> {
+    let mut rdr = csv::Reader::from_path(csv).map_err(|e| e.to_string())?;
+    let headers = rdr.headers().map_err(|e| e.to_string())?.clone();
+    let mut cols = Vec::new();
+    for (k, v) in filter {
+        let i = headers.iter().position(|h| h == k).ok_or_else(|| {
+            format!("no column '{k}'; columns: {}", headers.iter().collect::<Vec<_>>().join(", "))
+        })?;
+        cols.push((i, v));
+    }
+    let mut w = csv::Writer::from_path(out).map_err(|e| e.to_string())?;
+    w.write_record(&headers).map_err(|e| e.to_string())?;
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| e.to_string())?;
+        if cols.iter().all(|(i, v)| rec.get(*i) == Some(v.as_str())) {
+            w.write_record(&rec).map_err(|e| e.to_string())?;
+        }
+    }
+    w.flush().map_err(|e| e.to_string())?;
+    Ok(out.to_path_buf())
 }

@@ -19,7 +19,9 @@ mod series;
 mod tests;
 
 pub use bev::{plot_bev_snapshot, BevScene, BevVehicle};
-pub use csv_input::{axis_label, plot_from_csv, plot_from_csv_summary, CsvPlotSummary};
+pub use csv_input::{
+    axis_label, plot_from_csv, plot_from_csv_summary, write_filtered_csv, CsvPlotSummary,
+};
 pub use lines::{
     plot_metric_over_time, plot_selected_vehicles, plot_tradeoff, plot_tradeoff_with_references,
     LinePlot, LineShape, SpreadStyle,
