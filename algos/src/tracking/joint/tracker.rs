@@ -99,6 +99,12 @@ fn diagonal3(a: f64, b: f64, c: f64) -> Information {
     Matrix3::from_diagonal(&Vector3::new(a, b, c))
 }
 
+/// The information of independent x, y (the same sigma) and yaw noise.
+fn planar_information(position_sigma_m: f64, yaw_sigma_rad: f64) -> Information {
+    let xy = position_sigma_m.powi(-2);
+    diagonal3(xy, xy, yaw_sigma_rad.powi(-2))
+}
+
 impl JointGraphTracker {
     /// The tracker; a window below its valid range (see [`JointGraphParams::validate`]) is
     /// raised to the smallest valid one.
@@ -255,21 +261,12 @@ impl JointGraphTracker {
     }
 
     fn fixed_anchor_information(&self) -> Information {
-        let p = &self.params;
-        diagonal3(
-            p.anchor_position_sigma_m.powi(-2),
-            p.anchor_position_sigma_m.powi(-2),
-            p.anchor_yaw_sigma_rad.powi(-2),
-        )
+        planar_information(self.params.anchor_position_sigma_m, self.params.anchor_yaw_sigma_rad)
     }
 
     fn odometry_information(&self) -> Information {
         let p = &self.params;
-        diagonal3(
-            p.odometry_position_sigma_m.powi(-2),
-            p.odometry_position_sigma_m.powi(-2),
-            p.odometry_yaw_sigma_rad.powi(-2),
-        )
+        planar_information(p.odometry_position_sigma_m, p.odometry_yaw_sigma_rad)
     }
 
     /// The odometry factor (eq. 3) from keyframe `from` to the next one.
@@ -389,11 +386,7 @@ impl JointGraphTracker {
                 }
             }
         }
-        let detection = diagonal3(
-            p.detection_position_sigma_m.powi(-2),
-            p.detection_position_sigma_m.powi(-2),
-            p.detection_yaw_sigma_rad.powi(-2),
-        );
+        let detection = planar_information(p.detection_position_sigma_m, p.detection_yaw_sigma_rad);
         let first_keyframe = self.keyframes.front().map_or(0, |k| k.number);
         for frame in &self.frames {
             g.groups.push(PerceptionGroup {
