@@ -249,20 +249,20 @@ fn published_markdown(rows: &[PublishedRow]) -> String {
     s
 }
 
-/// The radios of a results file, in order of first appearance.
-fn radios(csv: &Path) -> Vec<String> {
-    let Ok(mut rdr) = csv::Reader::from_path(csv) else { return Vec::new() };
-    let Some(col) = rdr.headers().ok().and_then(|h| h.iter().position(|c| c == "channel.model"))
-    else {
-        return Vec::new();
-    };
+/// The radios of a results file, in order of first appearance; `None` when it has no
+/// `channel.model` column (then one plot takes every row).
+fn radios(csv: &Path) -> Result<Option<Vec<String>>, String> {
+    let mut rdr = csv::Reader::from_path(csv).map_err(|e| e.to_string())?;
+    let headers = rdr.headers().map_err(|e| e.to_string())?;
+    let Some(col) = headers.iter().position(|c| c == "channel.model") else { return Ok(None) };
     let mut out: Vec<String> = Vec::new();
-    for rec in rdr.records().flatten() {
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| e.to_string())?;
         if let Some(r) = rec.get(col).filter(|r| !out.iter().any(|o| o == r)) {
             out.push(r.to_string());
         }
     }
-    out
+    Ok(Some(out))
 }
 
 /// The x column of a radio's plot: on the ideal radio what was offered (it is all delivered),
@@ -277,21 +277,38 @@ fn x_for_radio(x: &str, radio: &str) -> String {
 
 /// The trade-off plots of a scene (Tables 4 and 6): each y against the x column, one line per
 /// series, one plot per radio (`table{N}_{scene}_{y}_{radio}`, the radio's rows written beside
-/// it as `.csv`); a plot that cannot be drawn is reported and skipped.
+/// it as `.csv`; a file without radios gives `table{N}_{scene}_{y}` over every row); a plot
+/// that cannot be drawn is reported and skipped.
 pub fn plot(spec: &TableSpec, scene: &str, csv: &Path, out: &Path) {
     let Some((x, ys)) = &spec.plot else { return };
-    for radio in radios(csv) {
-        let x = x_for_radio(x, &radio);
+    let radios = match radios(csv) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("table {} {scene}: plots skipped: {}: {e}", spec.number, csv.display());
+            return;
+        }
+    };
+    let groups: Vec<Option<String>> = match radios {
+        Some(r) => r.into_iter().map(Some).collect(),
+        None => vec![None],
+    };
+    for radio in groups {
+        let x = radio.as_deref().map_or_else(|| x.to_string(), |r| x_for_radio(x, r));
         for y in ys {
-            let stem = out.join(format!("table{}_{scene}_{y}_{radio}", spec.number));
-            let rows = PathBuf::from(format!("{}.csv", stem.display()));
-            let filter = BTreeMap::from([("channel.model".to_string(), radio.clone())]);
-            let drawn = slammot_reports::plot::write_filtered_csv(csv, &filter, &rows)
-                .map_err(|e| e.to_string())
-                .and_then(|rows| {
-                    slammot_reports::plot::plot_from_csv(&rows, &x, y, Some("series"), &stem)
-                        .map_err(|e| e.to_string())
-                });
+            let suffix = radio.as_deref().map(|r| format!("_{r}")).unwrap_or_default();
+            let stem = out.join(format!("table{}_{scene}_{y}{suffix}", spec.number));
+            let source = match &radio {
+                None => Ok(csv.to_path_buf()),
+                Some(r) => {
+                    let rows = PathBuf::from(format!("{}.csv", stem.display()));
+                    let filter = BTreeMap::from([("channel.model".to_string(), r.clone())]);
+                    slammot_reports::plot::write_filtered_csv(csv, &filter, &rows)
+                }
+            };
+            let drawn = source.and_then(|rows| {
+                slammot_reports::plot::plot_from_csv(&rows, &x, y, Some("series"), &stem)
+                    .map_err(|e| e.to_string())
+            });
             match drawn {
                 Ok(files) => {
                     for f in files {
@@ -299,7 +316,7 @@ pub fn plot(spec: &TableSpec, scene: &str, csv: &Path, out: &Path) {
                     }
                 }
                 Err(e) => {
-                    eprintln!("table {} {scene} {radio}: plot of {y} skipped: {e}", spec.number)
+                    eprintln!("table {} {scene}{suffix}: plot of {y} skipped: {e}", spec.number)
                 }
             }
         }
@@ -320,6 +337,24 @@ mod tests {
             "commvol_ego_delivered_log2"
         );
         assert_eq!(x_for_radio("budget", "80211p"), "budget");
+    }
+
+    #[test]
+    fn a_results_file_without_radios_gives_one_plot_over_every_row() {
+        let dir = tempfile::tempdir().expect("tmp");
+        let csv = dir.path().join("results.csv");
+        std::fs::write(
+            &csv,
+            "series,commvol_ego_log2,ap_50,mota,track_ego_ate_rmse_m\n\
+             ce 0.1,14,0.8,0.9,0.03\n\
+             full,23,0.75,0.85,0.02\n",
+        )
+        .expect("write");
+        plot(&table(6).expect("table 6"), "intersection", &csv, dir.path());
+        for y in ["ap_50", "mota", "track_ego_ate_rmse_m"] {
+            let png = dir.path().join(format!("table6_intersection_{y}.png"));
+            assert!(png.exists(), "{}", png.display());
+        }
     }
 
     #[test]
