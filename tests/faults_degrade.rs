@@ -17,6 +17,9 @@ const SEED: u64 = 1;
 /// How far below the single-vehicle AP@0.5 a faulty run may fall: a partial delivery may fuse
 /// stale or partial maps, which costs a little, never what cooperation is for.
 const BELOW_ALONE_TOL: f64 = 0.02;
+/// How far above both the single-vehicle and the clean run the joint graph's ego ATE of a
+/// partial fault may be [m]: on the 3 s cut the two are 13 and 17 mm (`docs/faults.md`).
+const ATE_TOL_M: f64 = 0.002;
 
 fn run(ov: &[(&str, Value)]) -> Metrics {
     run_metrics(&bundled("faults.toml"), DURATION_S, ov, SEED)
@@ -71,12 +74,14 @@ fn faults_that_take_every_message_leave_the_single_vehicle_run() {
 }
 
 /// As a fault grows, AP@0.5 and MOTA move from the clean run's towards the ego's own, never
-/// below it.
+/// below it, and the joint graph's ego ATE stays within the range of the two.
 #[test]
-fn ap_and_mota_fall_back_towards_the_single_vehicle_value() {
+fn ap_mota_and_the_ego_pose_fall_back_towards_the_single_vehicle_value() {
     let (alone, clean) = (alone(), run(&[]));
     let (alone_ap, clean_ap) = (must(&alone, "ap_50", SEED), must(&clean, "ap_50", SEED));
     let (alone_mota, clean_mota) = (must(&alone, "mota", SEED), must(&clean, "mota", SEED));
+    let ate = |m: &Metrics| must(m, "track_ego_ate_rmse_m", SEED);
+    let (alone_ate, clean_ate) = (ate(&alone), ate(&clean));
     let burst = |p: f64| -> Vec<(&'static str, Value)> {
         vec![
             ("channel.faults.burst_loss.p_bad_to_good", 0.1.into()),
@@ -102,6 +107,11 @@ fn ap_and_mota_fall_back_towards_the_single_vehicle_value() {
         assert!(
             (alone_mota - BELOW_ALONE_TOL..=clean_mota + BELOW_ALONE_TOL).contains(&mota),
             "{name}: MOTA {mota} outside [alone {alone_mota}, clean {clean_mota}]"
+        );
+        let ate = must(&m, "track_ego_ate_rmse_m", SEED);
+        assert!(
+            ate <= alone_ate.max(clean_ate) + ATE_TOL_M,
+            "{name}: joint-graph ego ATE {ate} m above both alone {alone_ate} and clean {clean_ate}"
         );
         // The fault is in force: some message of the handshake or its payload is lost (a kind
         // that was never offered has no ratio).

@@ -614,3 +614,40 @@ fn street_with_traffic_and_buildings() {
         }
     }
 }
+
+/// Distance from the nearest detection's centre to `truth`'s [m].
+fn centre_error(dets: &[Detection], truth: &OrientedBox) -> f64 {
+    dets.iter()
+        .map(|d| (d.bbox.x_m - truth.x_m).hypot(d.bbox.y_m - truth.y_m))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// A sensor driving at 10 m/s measures what it fires late in its sweep from up to 1 m further
+/// on: parked cars come out dragged back along its path. Deskewed to the sweep start with the
+/// sensor's own twist, each car is detected where it stands.
+#[test]
+fn a_deskewed_sweep_puts_the_parked_cars_a_moving_sensor_passes_where_they_stand() {
+    use slammot_algos::slam::odometry::{deskew_cloud, wheel_twist};
+    let det = detector();
+    let scene = [car(14.0, 5.0, 0.0), car(-12.0, 5.5, 0.0), car(6.0, -6.0, 0.0)];
+    let lidar = SyntheticLidar { range_noise_m: 0.02, ..Default::default() };
+    let pose_at = |t: f64| Pose2::new(10.0 * t, 0.0, 0.0);
+    let raw = lidar.scan_moving(&pose_at, 0.1, &scene, &mut ChaCha8Rng::seed_from_u64(3));
+    let deskewed = deskew_cloud(&raw, &wheel_twist(10.0, 0.0));
+    let (raw_fe, fixed_fe) = (det.front_end(&raw), det.front_end(&deskewed));
+    let mut worst_raw = 0.0f64;
+    for c in &scene {
+        let (e_raw, e_fixed) = (
+            centre_error(&raw_fe.detections, &c.shape.bev),
+            centre_error(&fixed_fe.detections, &c.shape.bev),
+        );
+        assert!(e_fixed < 0.2, "{:?}: deskewed centre {e_fixed:.3} m off", c.shape.bev);
+        assert!(
+            e_fixed <= e_raw + 0.05,
+            "{:?}: deskewed {e_fixed:.3} m, raw {e_raw:.3} m",
+            c.shape.bev
+        );
+        worst_raw = worst_raw.max(e_raw);
+    }
+    assert!(worst_raw > 0.3, "the raw sweep should drag some car back: worst {worst_raw:.3} m");
+}

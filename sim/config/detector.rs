@@ -18,11 +18,33 @@ pub struct DetectorConfig {
     /// sensor's axes) or `smallest-box` (the tied angle of the smallest bounding rectangle,
     /// unbiased on turned cars; docs/detector.md, "Box headings").
     pub lshape_ties: LshapeTies,
+    /// Whether the sweep is motion-compensated before the detector sees it: `none` (the
+    /// default: the sweep as measured, each point from where the sensor was at its firing) or
+    /// `wheel` (deskewed to the sweep start with the constant twist of the CAV's own wheel
+    /// odometry during the sweep; docs/detector.md, "Motion compensation").
+    pub deskew: DetectorDeskew,
+}
+
+/// How the detector's input sweep is motion-compensated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DetectorDeskew {
+    /// The sweep as measured: a CAV driving at v places what it fires at `t` after the stamp
+    /// `v t` behind where it is at the stamp.
+    #[default]
+    None,
+    /// Every point moved into the sensor frame at the stamp under the constant twist of the
+    /// CAV's wheel odometry (mean speed and yaw rate of its samples within the sweep).
+    Wheel,
 }
 
 impl Default for DetectorConfig {
     fn default() -> Self {
-        Self { scorer: ClusterScorer::LearnedMlp, lshape_ties: LshapeTies::First }
+        Self {
+            scorer: ClusterScorer::LearnedMlp,
+            lshape_ties: LshapeTies::First,
+            deskew: DetectorDeskew::None,
+        }
     }
 }
 

@@ -20,7 +20,7 @@ pub mod stages;
 pub mod trust;
 
 pub use cslam::CslamConfig;
-pub use detector::DetectorConfig;
+pub use detector::{DetectorConfig, DetectorDeskew};
 pub use messages::MessagesConfig;
 pub use output::{OutputConfig, PlotSpec};
 pub use perception::PerceptionConfig;

@@ -59,11 +59,12 @@ pub fn build_stacks(
             let pose_rng = streams.stream(c.vehicle as u64, "pose-noise");
             VehicleStack {
                 id,
-                local: LocalStages {
-                    cav: id,
-                    detector: detector.clone(),
-                    memo: local.front_ends.clone(),
-                },
+                local: LocalStages::new(
+                    id,
+                    detector.clone(),
+                    local.front_ends.clone(),
+                    scn.detector.deskew,
+                ),
                 odometry: (local.odometry.clone())
                     .map(|memo| LocalOdometry::new(id, memo, scn.slam.motion_prior)),
                 pose: cfg.pose.build(cfg.pose_noise(), pose_rng),

@@ -1,14 +1,15 @@
 //! The recipe of a frame: every stage call of a CAV in order, as KISS-ICP's pipeline reads.
 //!
 //! ```text
-//!  on_sensor(Wheel)   keep the sample (the odometry's motion prior)
+//!  on_sensor(Wheel)   keep the sample (the odometry's motion prior, the detector's deskewing)
 //!  on_sensor(Lidar)   0. local:   odometry of the sweep (every sweep, in order); its estimate
 //!                                 out at the odometry timer, the sweep end
 //!                     keep the sweep; front-end timer at sweep end + frontend_ms
 //!  on_timer(Odometry) pose estimate of the sweep (map frame); 5. coop SLAM: a keyframe
 //!                     joins the pose graph and may open an exchange; cooperative pose
 //!  on_timer(SlamSelect) coop SLAM: choose among the similarity replies (messages)
-//!  on_timer(FrontEnd) 1. local:   BEV front end F, C, D, N and single-vehicle boxes
+//!  on_timer(FrontEnd) 1. local:   BEV front end F, C, D, N and single-vehicle boxes (of the
+//!                                 deskewed sweep with [detector] deskew = "wheel")
 //!                     2. pose:    the pose believed at the sweep start
 //!                     3. coop:    open the policy's exchange (messages)
 //!                     4. ego:     select timer (handshake) and fuse timer
@@ -58,6 +59,7 @@ impl VehicleStack {
                 }
             }
             SensorInput::WheelOdometry(sample) => {
+                self.local.on_wheel(sample);
                 if let Some(o) = &mut self.odometry {
                     o.on_wheel(sample);
                 }
@@ -130,7 +132,7 @@ impl VehicleStack {
             return out;
         };
         // 1. Local: the single-vehicle BEV front end of the sweep.
-        let front_end = self.local.front_end(stamp_ns, &sweep.cloud);
+        let front_end = self.local.front_end(stamp_ns, sweep.end_ns, &sweep.cloud);
         // 2. Pose: what this CAV believes its pose was at the sweep start.
         let believed = self.pose.frame_pose(stamp_ns, sweep.reference_pose);
         let frame =

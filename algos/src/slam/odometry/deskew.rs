@@ -67,3 +67,63 @@ pub fn deskew_each(
         visit(p, at.transform_point(&v));
     }
 }
+
+/// [`deskew`] as a cloud: the points of `cloud` in the sensor frame at its stamp, each keeping
+/// its intensity and time offset (the detector's input when it motion-compensates its sweep).
+/// Points with a non-finite coordinate or time are dropped.
+pub fn deskew_cloud(cloud: &PointCloud, twist: &Tangent<6>) -> PointCloud {
+    let mut points = Vec::with_capacity(cloud.len());
+    deskew_each(cloud, twist, |p, v| {
+        points.push(LidarPoint { x_m: v.x as f32, y_m: v.y as f32, z_m: v.z as f32, ..*p });
+    });
+    PointCloud { stamp_ns: cloud.stamp_ns, points }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A sensor driving at 10 m/s along x measures a wall at x = 20 m: a point fired `t` after
+    /// the stamp is measured from 10 t further on, at x = 20 - 10 t.
+    fn distorted_wall() -> PointCloud {
+        let points = (0..10)
+            .map(|i| {
+                let t = 0.01 * f64::from(i);
+                LidarPoint {
+                    x_m: (20.0 - 10.0 * t) as f32,
+                    y_m: i as f32 - 5.0,
+                    z_m: 0.5,
+                    intensity: 0.25,
+                    time_offset_s: t as f32,
+                }
+            })
+            .collect();
+        PointCloud { stamp_ns: 7, points }
+    }
+
+    #[test]
+    fn a_wall_measured_while_driving_is_straight_again_in_the_stamps_frame() {
+        let cloud = distorted_wall();
+        let out = deskew_cloud(&cloud, &wheel_twist(10.0, 0.0));
+        assert_eq!(out.stamp_ns, 7);
+        assert_eq!(out.len(), cloud.len());
+        for (p, q) in cloud.points.iter().zip(&out.points) {
+            assert!((q.x_m - 20.0).abs() < 1e-4, "x {} at t {}", q.x_m, p.time_offset_s);
+            assert_eq!(
+                (q.y_m, q.intensity, q.time_offset_s),
+                (p.y_m, p.intensity, p.time_offset_s)
+            );
+        }
+    }
+
+    #[test]
+    fn a_zero_twist_leaves_the_cloud_and_bad_points_are_dropped() {
+        let mut cloud = distorted_wall();
+        cloud.points[3].x_m = f32::NAN;
+        cloud.points[4].time_offset_s = f32::INFINITY;
+        let out = deskew_cloud(&cloud, &Tangent::<6>::zeros());
+        assert_eq!(out.len(), cloud.len() - 2);
+        assert_eq!(out.points[0], cloud.points[0]);
+        assert_eq!(out.points[3], cloud.points[5]);
+    }
+}

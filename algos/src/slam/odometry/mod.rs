@@ -50,7 +50,7 @@ mod registration;
 mod threshold;
 mod voxel;
 
-pub use deskew::{deskew, deskew_each, twist_of, wheel_twist};
+pub use deskew::{deskew, deskew_cloud, deskew_each, twist_of, wheel_twist};
 pub use feature::{FeatureOdometry, FeatureParams};
 pub use icp::{IcpOdometry, IcpParams};
 pub use registration::{Degeneracy, DegeneracyParams};
