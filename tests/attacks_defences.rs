@@ -92,3 +92,23 @@ fn an_attack_on_a_vehicle_that_is_not_a_cav_is_refused_naming_the_key() {
     let msg = err.to_string();
     assert!(msg.contains("attacks.car_w1") && msg.contains("is not a CAV"), "{msg}");
 }
+
+/// The trust reaches the cooperative SLAM: once the defences exclude the time-shifting `cav_s`,
+/// the ego refuses its keyframes before matching; monitoring defences refuse nothing.
+#[test]
+fn a_neighbour_the_defences_exclude_gives_the_pose_graph_no_factor() {
+    let with_slam = |m: &str| {
+        run(&[
+            ("slam.odometry", "feature".into()),
+            ("cslam.policy", "pr-top1".into()),
+            attack("time-shift", &[("shift_s", 0.5.into())]),
+            mode(m),
+        ])
+    };
+    let (excluded, monitored) = (with_slam("exclude"), with_slam("monitor"));
+    let refused = |m: &Metrics| must(m, "cslam_refused_distrusted", SEED);
+    assert!(must(&excluded, "trust_excluded", SEED) > 0.0, "the attacker must be excluded");
+    assert!(refused(&excluded) >= 1.0, "no keyframe of the excluded neighbour refused");
+    assert_eq!(refused(&monitored), 0.0, "monitoring defences refuse nothing");
+    assert!(must(&monitored, "cslam_attempts", SEED) >= refused(&excluded));
+}

@@ -9,8 +9,8 @@
 //!     v
 //!  relative pose error (accepted), match precision / recall, true place match
 //!     v
-//!  metrics cslam_attempts, cslam_accepted, cslam_in_graph, cslam_relpose_*, cslam_match_*,
-//!          cslam_true_place_rate
+//!  metrics cslam_attempts, cslam_accepted, cslam_in_graph, cslam_refused_distrusted,
+//!          cslam_relpose_*, cslam_match_*, cslam_true_place_rate
 //! ```
 
 use super::driver::Sim;
@@ -41,6 +41,8 @@ pub struct JudgedAttempt {
     pub inliers: usize,
     pub accepted: bool,
     pub in_graph: bool,
+    /// Refused unmatched: the defences distrusted the neighbour.
+    pub distrusted: bool,
     /// Accepted: translation error [m] and yaw error [rad] of the relative pose.
     pub error: Option<[f64; 2]>,
     pub precision: Option<f64>,
@@ -91,6 +93,7 @@ impl Sim<'_> {
             inliers: e.outcome.as_ref().map_or(0, |o| o.1),
             accepted: e.outcome.is_ok(),
             in_graph: e.in_graph,
+            distrusted: e.distrusted,
             separation_m: truth.map(|t| t.translation_norm_m()),
             ..JudgedAttempt::default()
         };
@@ -213,6 +216,7 @@ impl Sim<'_> {
         m.insert("cslam_attempts", a.len() as i64);
         m.insert("cslam_accepted", count(&|j| j.accepted));
         m.insert("cslam_in_graph", count(&|j| j.in_graph));
+        m.insert("cslam_refused_distrusted", count(&|j| j.distrusted));
         m.insert(
             "cslam_relpose_trans_err_mean_m",
             mean(a.iter().filter_map(|j| j.error.map(|e| e[0]))),

@@ -16,7 +16,7 @@
 //!  on_message         coop: answer requests, store replies and data
 //!  on_timer(Select)   coop: choose among the replies (messages)
 //!  on_timer(Fuse)     coop: defences judge each neighbour (trust), fuse and decode ->
-//!                        detections estimate
+//!                        detections estimate; the distrusted reach the coop SLAM
 //!                     6. tracking: the fused detections, the sweep's odometry pose and the
 //!                        cooperative SLAM's keyframe pose -> tracks estimate
 //! ```
@@ -91,6 +91,10 @@ impl VehicleStack {
     fn fuse(&mut self, stamp_ns: u64) -> StackOutput {
         let mut out = StackOutput::default();
         let Some(d) = self.perception.fuse_frame(stamp_ns) else { return out };
+        // The trust reaches the SLAM back end: who the defences leave out gives no factor.
+        if let Some(c) = &mut self.cslam {
+            c.set_distrusted(self.perception.distrusted());
+        }
         if let Some(t) = &mut self.tracking {
             let indirect = self.cslam.as_ref().and_then(|c| c.indirect_pose(stamp_ns));
             if let Some(tracks) = t.on_detections(&d, indirect) {

@@ -159,6 +159,9 @@ pub struct InterVehicleEstimate {
     pub outcome: Result<(Pose2, usize), String>,
     /// Whether the constraint entered the ego's pose graph.
     pub in_graph: bool,
+    /// Refused unmatched: the neighbour was below the perception defences' trust threshold
+    /// (`[defences] mode = "exclude"`) when its keyframe arrived.
+    pub distrusted: bool,
 }
 
 /// Everything one call into a stack produced, in the order it was produced.

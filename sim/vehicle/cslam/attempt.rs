@@ -1,6 +1,7 @@
 //! An inter-vehicle attempt on the ego: a neighbour's keyframe (its local features, or its
 //! cloud from which the ego extracts them) matched against the query keyframe, RANSAC, and
-//! the constraint into the pose graph.
+//! the constraint into the pose graph. A neighbour the perception defences distrust is refused
+//! before matching.
 
 use super::CooperativeSlam;
 use crate::protocol::slam::{self, FrameRef, SlamPrefix};
@@ -54,6 +55,20 @@ impl CooperativeSlam {
         frame: &FrameRef,
         train: &LocalFeatures,
     ) -> InterVehicleEstimate {
+        if self.distrusted.contains(&from) {
+            return InterVehicleEstimate {
+                ego_stamp_ns,
+                neighbour: from,
+                neighbour_stamp_ns: frame.stamp_ns,
+                distance: None,
+                query_keypoints_m: Vec::new(),
+                train_keypoints_m: Vec::new(),
+                matches: Vec::new(),
+                outcome: Err("the sender is below the defences' trust threshold".into()),
+                in_graph: false,
+                distrusted: true,
+            };
+        }
         let matches = self.matcher.matches(query, train);
         let (qp, tp) = (positions(query), positions(train));
         let pairs: Vec<MatchPair> = matches
@@ -91,6 +106,49 @@ impl CooperativeSlam {
             matches: matches.iter().map(|m| (m.query, m.train)).collect(),
             outcome,
             in_graph,
+            distrusted: false,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::CslamConfig;
+    use rand::SeedableRng;
+    use slammot_algos::slam::features::Descriptors;
+    use slammot_algos::{Pose2, Pose3};
+    use std::collections::BTreeSet;
+
+    fn ego() -> CooperativeSlam {
+        let rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        CooperativeSlam::new(0, true, &CslamConfig::default(), None, rng)
+    }
+
+    fn no_features() -> LocalFeatures {
+        LocalFeatures::empty(Descriptors::Binary { bytes: 32, data: Vec::new() })
+    }
+
+    #[test]
+    fn a_distrusted_neighbour_is_refused_before_matching_and_the_others_are_not() {
+        let mut slam = ego();
+        slam.partner = Some(3);
+        slam.set_distrusted(BTreeSet::from([3]));
+        assert_eq!(slam.partner, None, "a distrusted partner is no longer followed");
+        let frame = FrameRef { stamp_ns: 5, pose: Pose3::new(Pose2::new(1.0, 2.0, 0.1), 0.0) };
+        let f = no_features();
+        let refused = slam.attempt(3, &f, 7, &frame, &f);
+        assert!(refused.distrusted && !refused.in_graph && refused.outcome.is_err());
+        assert_eq!(
+            (refused.neighbour, refused.ego_stamp_ns, refused.neighbour_stamp_ns),
+            (3, 7, 5)
+        );
+        // Another neighbour goes through matching (and fails there: no keypoints).
+        let other = slam.attempt(2, &f, 7, &frame, &f);
+        assert!(!other.distrusted && other.outcome.is_err());
+        assert_ne!(other.outcome, refused.outcome);
+        // Trust regained: the same neighbour is matched again.
+        slam.set_distrusted(BTreeSet::new());
+        assert!(!slam.attempt(3, &f, 7, &frame, &f).distrusted);
     }
 }

@@ -13,7 +13,8 @@
 //!     |     Direct: feature request to the vehicles perception fused last
 //!     |     RawClouds: broadcast a cloud request; every neighbour sends its keyframe cloud
 //!     |         neighbours: local features (or cloud) of the frame, with its map pose X_N
-//!     | ego, on features / cloud: match against the query keyframe, RANSAC -> delta;
+//!     | ego, on features / cloud: refused if the defences distrust the sender; else match
+//!     |     against the query keyframe, RANSAC -> delta;
 //!     |     accepted: inter-vehicle factor between the neighbour's map anchor T_EN (eq. 1)
 //!     |     and the keyframe (eq. 2 and 4), graph update
 //!     v
@@ -41,7 +42,7 @@ use slammot_algos::slam::features::FeatureMatcher;
 use slammot_algos::slam::odometry::OdometryEstimate;
 use slammot_algos::slam::relative_pose::RelativePoseEstimator;
 use slammot_algos::{Pose2, Se3};
-use std::collections::{BTreeMap, VecDeque};
+use std::collections::{BTreeMap, BTreeSet, VecDeque};
 use std::sync::Arc;
 
 /// Open queries older than this are forgotten [ns].
@@ -94,6 +95,9 @@ pub struct CooperativeSlam {
     partner: Option<u32>,
     /// The neighbours chosen at the latest similarity selection.
     chosen: Vec<u32>,
+    /// Neighbours the perception defences leave out (`exclude` mode): their keyframes give no
+    /// inter-vehicle factor.
+    distrusted: BTreeSet<u32>,
 }
 
 impl CooperativeSlam {
@@ -120,7 +124,18 @@ impl CooperativeSlam {
             last_query_ns: None,
             partner: None,
             chosen: Vec::new(),
+            distrusted: BTreeSet::new(),
         }
+    }
+
+    /// The neighbours the perception defences leave out now: from here on, a keyframe of one of
+    /// them is refused before matching (counted as `cslam_refused_distrusted`), and a followed
+    /// partner among them is dropped.
+    pub fn set_distrusted(&mut self, distrusted: BTreeSet<u32>) {
+        if self.partner.is_some_and(|p| distrusted.contains(&p)) {
+            self.partner = None;
+        }
+        self.distrusted = distrusted;
     }
 
     /// The sweep's odometry estimate, at the sweep's start: its keyframe product is computed

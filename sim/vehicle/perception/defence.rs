@@ -1,7 +1,9 @@
 //! The ego's defences (`[defences]`): before fusing a frame, every neighbour whose data or
 //! stray messages reached it is judged by the configured checks against the ego's own sweep,
 //! the neighbour's beacons and the ego's frames; its trust score is updated, and a neighbour
-//! below the threshold is left out of the fusion (in `exclude` mode).
+//! below the threshold is left out (in `exclude` mode): of the fusion, of the handshake's
+//! selection, and of the cooperative SLAM's pose graph
+//! ([`distrusted`](CooperativePerception::distrusted)).
 
 use super::state::{Content, EgoFrame, Received};
 use super::{CooperativePerception, BODY_MARGIN_M};
@@ -60,6 +62,18 @@ impl CooperativePerception {
         }
         let t = Timing { claimed_stamp_ns: stamp, arrival_ns: now_ns, known_frame: Some(false) };
         self.state.stray.entry(sender).or_default().push(t);
+    }
+
+    /// The neighbours left out now: below the trust threshold, in `exclude` mode (none
+    /// without defences or in `monitor` mode).
+    pub fn distrusted(&self) -> BTreeSet<u32> {
+        match &self.defence {
+            Some(d) if d.cfg.mode == DefenceMode::Exclude => (self.state.trust.iter())
+                .filter(|(_, s)| s.excluded())
+                .map(|(&sender, _)| sender)
+                .collect(),
+            _ => BTreeSet::new(),
+        }
     }
 
     /// As ego with defences: a neighbour's beacon, sent at `sent_ns` (its stamp).

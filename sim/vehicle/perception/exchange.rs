@@ -12,9 +12,16 @@ use slammot_algos::perception::fusion::{warp_mask, warp_values};
 use slammot_algos::perception::selection::{Candidate, EgoView, NeighbourView, Payload, Reply};
 use slammot_algos::perception::{BevGrid, BinaryMask, Detection, FeatureMap, NUM_CHANNELS};
 use slammot_algos::{OrientedBox, Pose2};
+use std::collections::BTreeSet;
 
 /// Requests older than this are forgotten [ns].
 const REQUEST_MEMORY_NS: u64 = 1_000_000_000;
+
+/// Every this many handshake selections of an ego, the neighbours its defences exclude compete
+/// too: their data is judged (and, while below the threshold, still not fused), so a neighbour
+/// flagged by a false alarm can earn its trust back (three consistent frames, about 1.5 s at
+/// 10 Hz).
+pub const PROBATION_EVERY: u64 = 5;
 
 /// Largest vehicle length or width a reply may claim [m].
 const MAX_VEHICLE_SIZE_M: f32 = 30.0;
@@ -303,7 +310,8 @@ impl CooperativePerception {
         Ok(())
     }
 
-    /// As ego, at the selection time of frame `stamp_ns`: choose among the replies.
+    /// As ego, at the selection time of frame `stamp_ns`: choose among the replies of the
+    /// neighbours the defences do not exclude.
     pub fn select(&mut self, stamp_ns: u64) -> Vec<Outgoing> {
         let Some(p) = self.state.pending.get(&stamp_ns) else { return Vec::new() };
         let fe = &p.frame.front_end;
@@ -327,9 +335,15 @@ impl CooperativePerception {
             dynamic: &dynamic,
             request: &fe.request,
         };
+        // A neighbour the defences leave out is not chosen (its place goes to another), except
+        // at every PROBATION_EVERY-th selection: without data it could never be judged again.
+        let probation = self.state.selections.is_multiple_of(PROBATION_EVERY);
+        self.state.selections += 1;
+        let distrusted = if probation { BTreeSet::new() } else { self.distrusted() };
         let candidates: Vec<Candidate> = p
             .replies
             .iter()
+            .filter(|(id, _, _)| !distrusted.contains(id))
             .map(|(id, r, _)| {
                 let reply = match r {
                     Reply::DynamicMask(m) => Reply::DynamicMask(without_bodies(m)),

@@ -76,6 +76,9 @@ pub struct PerceptionState {
     pub beacons: BTreeMap<u32, (u64, Beacon)>,
     /// As an ego with defences: the trust in each neighbour.
     pub trust: BTreeMap<u32, TrustScore>,
+    /// As an ego: handshake selections made so far (every `PROBATION_EVERY`-th lets the
+    /// distrusted compete, so that their trust can be judged again).
+    pub selections: u64,
 }
 
 impl PerceptionState {
