@@ -65,10 +65,25 @@ fn a_pose_lie_hurts_is_flagged_and_excluding_it_gives_back_ap() {
     assert!(detected >= 0.4, "attacked frames flagged: {detected}");
     assert!(false_alarms <= 0.1, "clean frames flagged: {false_alarms}");
     assert!(must(&defended, "trust_excluded", SEED) > 0.0);
-    assert!(
-        must(&defended, "fused_neighbours_per_frame", SEED)
-            < must(&lied, "fused_neighbours_per_frame", SEED)
-    );
+    let fused = |m: &Metrics| must(m, "fused_neighbours_per_frame", SEED);
+    assert!(fused(&defended) < fused(&lied));
+}
+
+/// With f1's budget at two of three neighbours, a liar the defences exclude gives its place in
+/// the selection to an honest neighbour: the ego still fuses two a frame, where an exclusion at
+/// the fusion alone would leave the liar's place empty.
+#[test]
+fn an_excluded_liar_gives_its_place_in_the_selection_to_an_honest_neighbour() {
+    let two = ("perception.max_neighbours", 2.into());
+    let lied = run(&[two.clone(), pose_offset(), mode("monitor")]);
+    let defended = run(&[two, pose_offset(), mode("exclude")]);
+    let fused = |m: &Metrics| must(m, "fused_neighbours_per_frame", SEED);
+    assert_eq!(fused(&lied), 2.0, "undefended, the ego fuses its two chosen neighbours");
+    assert!(must(&defended, "trust_excluded", SEED) > 0.0, "the liar must be excluded");
+    // Measured on this cut: 1.79 a frame (below two in the liar's probation frames, where it
+    // may win a place and then be dropped at the fusion); with the exclusion at the fusion
+    // alone (every selection a probation), 1.04.
+    assert!(fused(&defended) >= 1.5, "the liar's place stays empty: {}", fused(&defended));
 }
 
 #[test]
